@@ -1,10 +1,9 @@
 #pragma once
 // Raw Embree over the solver's own ray grid: the speed limit the solver is measured against.
 //
-// This reproduces solver/ray_pass.cpp's Frame and phase-1 grid (launch disc, pixel count, jittered origins from
-// the same hash, 16x16-pixel tiles, 4x4-pixel rtcIntersect16 packets, pixels outside the disc skipped). It must
-// stay in step with ray_pass.cpp by hand; bench_rays checks that it casts exactly as many rays as the solver's
-// uniform pass (max_depth 0) on every mesh and direction. docs/performance.md proposes a shared helper instead.
+// It uses the solver's own frame and phase-1 grid (solver/ray_frame.hpp: launch disc, pixel count, jittered
+// origins, 16x16-pixel tiles, 4x4-pixel rtcIntersect16 packets, pixels outside the disc skipped); bench_rays
+// still checks that it casts exactly as many rays as the solver's uniform pass (max_depth 0).
 #include <Eigen/Core>
 #include <cstdint>
 

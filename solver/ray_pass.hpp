@@ -3,6 +3,7 @@
 // stratified jitter and adaptive refinement where the shadow pattern changes. It returns the shadow correction
 // (what the exact unshadowed sum over-counts) and an error estimate.
 #include <Eigen/Core>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -33,5 +34,9 @@ struct RayPassInput {
 };
 
 RayPassResult ray_pass(const RayPassInput& in);
+
+// Bytes of per-direction pixel arrays a pass with this pixel needs (k accumulator values per pixel), so callers
+// can keep a pixel search inside a memory budget.
+size_t ray_pass_bytes(double radius, double pixel, int k);
 
 }  // namespace facetray

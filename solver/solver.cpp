@@ -42,9 +42,22 @@ Solver::Solver(const Geometry& geometry, SolverSettings settings)
   drag_->env = physics::resolve_drag(geometry.spec.drag, geometry.spec.file.string());
   drag_->groups = group_exposed_sides(geometry);
   scene_ = std::make_unique<Scene>(geometry);
+  const int k = Accumulator::size(settings_.basis, geometry.spec.materials.size());
+  if (settings_.pixel > 0.0 && double(ray_pass_bytes(scene_->radius(), settings_.pixel, k)) > settings_.max_pass_bytes)
+    throw InputError("[rays] pixel: " + std::to_string(settings_.pixel) + " m on a model of radius " +
+                     std::to_string(scene_->radius()) + " m needs " +
+                     std::to_string(ray_pass_bytes(scene_->radius(), settings_.pixel, k) >> 20) +
+                     " MiB of pixel arrays per direction, more than the " +
+                     std::to_string(size_t(settings_.max_pass_bytes) >> 20) + " MiB allowed: use a larger pixel");
 }
 
 Solver::~Solver() = default;
+
+double Solver::finest_pixel(double R, int k) const {
+  // n^2 (9 + 8k) bytes <= budget, with n = 2R / pixel (ray_pass_bytes); a little margin for the ceil.
+  const double n = std::sqrt(settings_.max_pass_bytes / (9.0 + 8.0 * k));
+  return 2.0 * (R * (1.0 + 1e-6) + 1e-9) / std::max(1.0, n - 1.0);
+}
 
 DirectionResult Solver::solve(const Eigen::Vector3d& dir_in) const {
   const double len = dir_in.norm();
@@ -85,9 +98,13 @@ DirectionResult Solver::solve(const Eigen::Vector3d& dir_in) const {
     const double fs = force(Accumulator::kSrpF, total).norm(), fd = force(Accumulator::kDragF, total).norm();
     const double ratio = std::max(3.0 * std::sqrt(pass.var_srp_force) / (settings_.tolerance * fs),
                                   3.0 * std::sqrt(pass.var_drag_force) / (settings_.tolerance * fd));
-    if (!(ratio > 1.0) || in.pixel < R / 4096.0) break;
-    // The shadow error falls about as pixel^1.5 (docs/solver.md): jump near the pixel that meets the target.
-    in.pixel *= std::clamp(0.85 * std::pow(ratio, -1.0 / 1.5), 0.125, 0.5);
+    if (!(ratio > 1.0)) break;
+    // The shadow error falls about as pixel^1.5 (docs/solver.md): jump near the pixel that meets the target,
+    // but never below R/4096 nor below what the memory budget allows; stop once there.
+    const double next = std::max({in.pixel * std::clamp(0.85 * std::pow(ratio, -1.0 / 1.5), 0.125, 0.5),
+                                  R / 4096.0, finest_pixel(R, k)});
+    if (!(next < in.pixel * 0.99)) break;
+    in.pixel = next;
   }
 
   DirectionResult r;

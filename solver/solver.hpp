@@ -27,6 +27,7 @@ struct SolverSettings {
   uint64_t seed = 0x5eedfaceULL;
   bool basis = false;       // also fill DirectionResult::basis
   bool parallel = true;     // TBB over fixed tiles inside one direction
+  double max_pass_bytes = double(size_t(1) << 30);  // pixel arrays of one direction's pass; bounds the pixel
 };
 
 struct DirectionResult {
@@ -58,6 +59,7 @@ class Solver {
   const Scene& scene() const { return *scene_; }
 
  private:
+  double finest_pixel(double radius, int k) const;  // the smallest pixel max_pass_bytes allows
   const Geometry& geometry_;
   SolverSettings settings_;
   std::unique_ptr<Scene> scene_;

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <string>
 
+#include "solver/ray_frame.hpp"
 #include "tables/input_error.hpp"
 
 namespace facetray {
@@ -53,14 +54,14 @@ std::array<uint8_t, 3> facing_away_colour() { return kFacingAway; }
 std::array<uint8_t, 3> background_colour() { return kBackground; }
 
 ViewFrame view_frame(const Scene& scene, const Eigen::Vector3d& dir) {
-  // Exactly the construction in ray_pass(): the same u, w and launch square for the same direction.
+  // The solver's own launch frame (ray_frame.hpp): the same u, w and launch disc for the same direction.
+  const rays::Frame rf = rays::make_frame(scene, dir, 1.0, 0);
   ViewFrame f;
-  f.dir = dir.normalized();
-  const Eigen::Vector3d a = std::abs(f.dir.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-  f.u = a.cross(f.dir).normalized();
-  f.w = f.dir.cross(f.u);
+  f.dir = rf.dir;
+  f.u = rf.u;
+  f.w = rf.w;
   f.centre = scene.centre();
-  f.half = scene.radius() * (1.0 + 1e-6) + 1e-9;
+  f.half = rf.radius;
   return f;
 }
 
@@ -101,21 +102,7 @@ ViewImage render_view(const Scene& scene, const ViewSettings& settings) {
       alignas(64) RTCRayHit16 rh;
       for (int l = 0; l < 16; ++l) {
         valid[l] = l < m ? -1 : 0;
-        const Eigen::Vector3d o = origin_of(i0 + std::min(l, m - 1), j);
-        rh.ray.org_x[l] = float(o.x());
-        rh.ray.org_y[l] = float(o.y());
-        rh.ray.org_z[l] = float(o.z());
-        rh.ray.dir_x[l] = float(-f.dir.x());
-        rh.ray.dir_y[l] = float(-f.dir.y());
-        rh.ray.dir_z[l] = float(-f.dir.z());
-        rh.ray.tnear[l] = 0.0f;
-        rh.ray.tfar[l] = float(4.0 * R);
-        rh.ray.time[l] = 0.0f;
-        rh.ray.mask[l] = 0xFFFFFFFFu;
-        rh.ray.id[l] = unsigned(l);
-        rh.ray.flags[l] = 0;
-        rh.hit.geomID[l] = RTC_INVALID_GEOMETRY_ID;
-        rh.hit.instID[0][l] = RTC_INVALID_GEOMETRY_ID;
+        rays::set_ray(rh, l, origin_of(i0 + std::min(l, m - 1), j), f.dir, float(4.0 * R));
       }
       RTCIntersectContext ctx;
       rtcInitIntersectContext(&ctx);  // no filter: the nearest hit is what the camera sees

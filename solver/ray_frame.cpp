@@ -1,0 +1,87 @@
+// The shared launch frame (solver/ray_frame.hpp).
+#include "solver/ray_frame.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace facetray::rays {
+
+void collect_hits(const RTCFilterFunctionNArguments* args) {
+  auto* cc = reinterpret_cast<CollectContext*>(args->context);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] != -1) continue;
+    RayHits& r = cc->hits[RTCRayN_id(args->ray, args->N, i)];
+    const HitRecord rec{RTCRayN_tfar(args->ray, args->N, i), RTCHitN_primID(args->hit, args->N, i)};
+    if (r.n < kMaxHits) {
+      r.h[r.n++] = rec;
+    } else {
+      // Keep the nearest kMaxHits: the first hit decides what is lit, so never lose it.
+      r.overflow = true;
+      auto far = std::max_element(r.h.begin(), r.h.end(), [](auto& a, auto& b) { return a.t < b.t; });
+      if (rec.t < far->t) *far = rec;
+    }
+    args->valid[i] = 0;
+  }
+}
+
+uint64_t mix(uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+void launch_basis(const Eigen::Vector3d& dir, Eigen::Vector3d& u, Eigen::Vector3d& w) {
+  const Eigen::Vector3d a = std::abs(dir.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  u = a.cross(dir).normalized();
+  w = dir.cross(u);
+}
+
+Frame make_frame(const Scene& scene, const Eigen::Vector3d& dir, double pixel, uint64_t seed) {
+  Frame f;
+  f.dir = dir.normalized();
+  launch_basis(f.dir, f.u, f.w);
+  f.radius = scene.radius() * (1.0 + 1e-6) + 1e-9;
+  f.origin0 = scene.centre() + f.dir * (2.0 * f.radius);
+  f.tfar = 4.0 * f.radius;
+  f.pixel = pixel;
+  f.n = std::max(1, int(std::ceil(2.0 * f.radius / pixel)));
+  f.tiles_x = (f.n + kTile - 1) / kTile;
+  f.half = 0.5 * f.n * pixel;
+  f.dedupe_t = 1e-6 * f.radius;
+  uint64_t dbits[3];
+  for (int i = 0; i < 3; ++i) std::memcpy(&dbits[i], &f.dir[i], sizeof(double));
+  f.seed = mix(seed ^ mix(dbits[0] ^ mix(dbits[1] ^ mix(dbits[2]))));
+  return f;
+}
+
+bool outside_disc(const Frame& f, const Cell& c) {
+  const double cx = std::clamp(0.0, c.x, c.x + c.size), cy = std::clamp(0.0, c.y, c.y + c.size);
+  return cx * cx + cy * cy > f.radius * f.radius;
+}
+
+Eigen::Vector3d cell_origin(const Frame& f, const Cell& c, bool jitter) {
+  const uint64_t h = mix(f.seed ^ c.key);
+  const double jx = jitter ? unit_random(h) : 0.5, jy = jitter ? unit_random(mix(h)) : 0.5;
+  return f.origin0 + (c.x + jx * c.size) * f.u + (c.y + jy * c.size) * f.w;
+}
+
+void set_ray(RTCRayHit16& rh, int l, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, float tfar) {
+  rh.ray.org_x[l] = float(origin.x());
+  rh.ray.org_y[l] = float(origin.y());
+  rh.ray.org_z[l] = float(origin.z());
+  rh.ray.dir_x[l] = float(-dir.x());
+  rh.ray.dir_y[l] = float(-dir.y());
+  rh.ray.dir_z[l] = float(-dir.z());
+  rh.ray.tnear[l] = 0.0f;
+  rh.ray.tfar[l] = tfar;
+  rh.ray.time[l] = 0.0f;
+  rh.ray.mask[l] = 0xFFFFFFFFu;
+  rh.ray.id[l] = unsigned(l);
+  rh.ray.flags[l] = 0;
+  rh.hit.geomID[l] = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0][l] = RTC_INVALID_GEOMETRY_ID;
+}
+
+}  // namespace facetray::rays

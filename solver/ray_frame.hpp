@@ -1,0 +1,94 @@
+#pragma once
+// The launch frame every parallel-ray pass over one direction shares: the solver's ray pass, the picture in
+// view.cpp and the raw-Embree benchmark. One construction, so the same direction gives the same pixels
+// everywhere, and the benchmark's "same rays" are the solver's rays by construction, not by copying.
+#include <embree3/rtcore.h>
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+
+#include "geometry/scene.hpp"
+
+namespace facetray::rays {
+
+constexpr int kMaxHits = 16;  // hits kept per ray; spacecraft rarely cross more than a few surfaces
+constexpr int kTile = 16;     // pixels per tile side: the unit of parallel work and of the fixed reduction order
+
+struct HitRecord {
+  float t;
+  uint32_t prim;
+};
+
+struct RayHits {
+  std::array<HitRecord, kMaxHits> h;
+  int n = 0;
+  bool overflow = false;
+};
+
+// Embree hands the filter our context back: the first member must be the RTCIntersectContext.
+struct CollectContext {
+  RTCIntersectContext ctx;
+  RayHits* hits;
+};
+
+// Context filter: records every hit and rejects it, so traversal goes on to the far end of the ray.
+void collect_hits(const RTCFilterFunctionNArguments* args);
+
+uint64_t mix(uint64_t x);                  // splitmix64 finaliser: decorrelates per-cell jitter seeds
+inline double unit_random(uint64_t h) { return double(h >> 11) * (1.0 / 9007199254740992.0); }
+
+// u, w complete dir to a right-handed orthonormal basis (u x w = dir), the launch plane's axes.
+void launch_basis(const Eigen::Vector3d& dir, Eigen::Vector3d& u, Eigen::Vector3d& w);
+
+struct Frame {
+  Eigen::Vector3d dir, u, w, origin0;  // origin0: centre of the launch disc, 2R sunward of the scene centre
+  double tfar = 0.0, half = 0.0, pixel = 0.0, radius = 0.0, dedupe_t = 0.0;
+  int n = 0;          // pixels per side of the launch square
+  int tiles_x = 0;    // tiles per side
+  uint64_t seed = 0;  // per-direction jitter seed
+};
+
+Frame make_frame(const Scene& scene, const Eigen::Vector3d& dir, double pixel, uint64_t seed);
+
+struct Cell {
+  double x, y, size;   // lower-left corner in the launch plane, and side length (m)
+  uint64_t key;        // pixel index and quadtree path: seeds the jitter
+  bool leaf = false;   // its sample is kept as the estimate; otherwise it only decides whether to split
+};
+
+inline Cell pixel_cell(const Frame& f, int i, int j) {
+  return Cell{-f.half + i * f.pixel, -f.half + j * f.pixel, f.pixel, (uint64_t(j) * f.n + i) << 20};
+}
+
+// A pixel whose square lies wholly outside the disc cannot hit the model.
+bool outside_disc(const Frame& f, const Cell& c);
+
+// Ray origin inside a cell: jittered from the cell's key, or its centre.
+Eigen::Vector3d cell_origin(const Frame& f, const Cell& c, bool jitter);
+
+// Lane l of a packet: a ray from origin along -dir up to tfar (inactive lanes still get sane values).
+void set_ray(RTCRayHit16& rh, int l, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, float tfar);
+
+// Phase-1 packets of one tile: 4x4 pixels each, those outside the disc left out. fn(cells, idx, count) with
+// idx the pixel index j*n+i of each cell.
+template <class Fn>
+void for_each_packet(const Frame& f, size_t tile, Fn&& fn) {
+  const int n = f.n, ti = int(tile % size_t(f.tiles_x)) * kTile, tj = int(tile / size_t(f.tiles_x)) * kTile;
+  Cell cells[16];
+  int idx[16];
+  for (int bj = tj; bj < std::min(n, tj + kTile); bj += 4)
+    for (int bi = ti; bi < std::min(n, ti + kTile); bi += 4) {
+      int count = 0;
+      for (int j = bj; j < std::min(n, bj + 4); ++j)
+        for (int i = bi; i < std::min(n, bi + 4); ++i) {
+          const Cell c = pixel_cell(f, i, j);
+          if (outside_disc(f, c)) continue;
+          cells[count] = c;
+          idx[count++] = j * n + i;
+        }
+      if (count > 0) fn(cells, idx, count);
+    }
+}
+
+}  // namespace facetray::rays

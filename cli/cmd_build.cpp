@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "cli/command.hpp"
+#include "cli/ray_options.hpp"
 #include "geometry/geometry.hpp"
 #include "solver/progress.hpp"
 #include "solver/table_builder.hpp"
@@ -25,9 +26,7 @@ struct BuildOptions {
   bool resume = false;
   bool basis = false;
   bool quiet = false;
-  double pixel = 0.0;
-  double tolerance = 0.0;
-  int max_depth = -1;
+  RayOptions rays;
   double checkpoint_interval = 5.0;
 };
 
@@ -75,10 +74,7 @@ std::string resume_command(const BuildOptions& o) {
   if (o.el_step > 0.0) c += " --el-step " + number(o.el_step);
   c += " --out " + o.out;
   if (o.basis) c += " --basis";
-  if (o.pixel > 0.0) c += " --pixel " + number(o.pixel);
-  if (o.tolerance > 0.0) c += " --tolerance " + number(o.tolerance);
-  if (o.max_depth >= 0) c += " --max-depth " + std::to_string(o.max_depth);
-  return c + " --resume";
+  return c + ray_options_text(o.rays) + " --resume";
 }
 
 Grid grid_from(const BuildOptions& o) {
@@ -110,10 +106,7 @@ void run(const BuildOptions& o) {
   if (!(o.checkpoint_interval > 0.0))
     throw InputError("build: --checkpoint-interval: expected a positive number of seconds");
   const Geometry geometry = load_geometry(o.model);
-  SolverSettings settings = settings_from_model(geometry.spec);
-  if (o.pixel > 0.0) settings.pixel = o.pixel * geometry.spec.unit_scale;
-  if (o.tolerance > 0.0) settings.tolerance = o.tolerance;
-  if (o.max_depth >= 0) settings.max_depth = o.max_depth;
+  SolverSettings settings = solver_settings(geometry.spec, o.rays);
   settings.basis = o.basis;
   for (const auto& w : geometry.warnings) std::cerr << "facetray: warning: " << w << "\n";
 
@@ -165,9 +158,7 @@ const Command build_command("build", "Build the attitude table of a model over a
   sub.add_option("--threads", o->threads, "Worker threads (0 = every core)");
   sub.add_flag("--resume", o->resume, "Continue from the checkpoint FILE.partial left by an interrupted build");
   sub.add_flag("--basis", o->basis, "Also store per-material basis channels (recombine for new coefficients)");
-  sub.add_option("--pixel", o->pixel, "Pixel size in model units (overrides [rays] pixel)");
-  sub.add_option("--tolerance", o->tolerance, "Target relative force error (overrides [rays] tolerance)");
-  sub.add_option("--max-depth", o->max_depth, "Adaptive refinement levels (overrides [rays] max_depth)");
+  add_ray_options(sub, o->rays);
   sub.add_option("--checkpoint-interval", o->checkpoint_interval, "Seconds between checkpoints (default 5)");
   sub.add_flag("--quiet", o->quiet, "No progress output");
   sub.callback([o] { run(*o); });

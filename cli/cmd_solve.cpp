@@ -5,6 +5,7 @@
 #include "cli/command.hpp"
 #include "cli/directions.hpp"
 #include "cli/json_out.hpp"
+#include "cli/ray_options.hpp"
 #include "geometry/geometry.hpp"
 #include "solver/solver.hpp"
 #include "tables/input_error.hpp"
@@ -17,9 +18,7 @@ struct SolveOptions {
   std::vector<std::string> dirs;
   std::string dirs_file;
   bool json = false;
-  double pixel = 0.0;
-  double tolerance = 0.0;
-  int max_depth = -1;
+  RayOptions rays;
 };
 
 nlohmann::json result_json(const DirectionResult& r) {
@@ -53,11 +52,7 @@ void run(const SolveOptions& o) {
   const auto directions = parse_directions(o.dirs, o.dirs_file);
   if (directions.empty()) throw InputError("solve: give at least one direction with --dir X,Y,Z or --dirs FILE");
   const Geometry geometry = load_geometry(o.model);
-  SolverSettings settings = settings_from_model(geometry.spec);
-  if (o.pixel > 0.0) settings.pixel = o.pixel * geometry.spec.unit_scale;
-  if (o.tolerance > 0.0) settings.tolerance = o.tolerance;
-  if (o.max_depth >= 0) settings.max_depth = o.max_depth;
-  const Solver solver(geometry, settings);
+  const Solver solver(geometry, solver_settings(geometry.spec, o.rays));
   for (const auto& w : geometry.warnings) std::cerr << "facetray: warning: " << w << "\n";
   nlohmann::json results = nlohmann::json::array();
   for (const auto& d : directions) {
@@ -78,9 +73,7 @@ const Command solve_command("solve", "Ray-trace SRP and drag forces and torques 
   sub.add_option("--dir", o->dirs, "Direction X,Y,Z toward the Sun / along v_rel (body frame; repeatable)");
   sub.add_option("--dirs", o->dirs_file, "File with one X,Y,Z direction per line");
   sub.add_flag("--json", o->json, "Print JSON {\"results\": [...]}");
-  sub.add_option("--pixel", o->pixel, "Pixel size in model units (overrides [rays] pixel)");
-  sub.add_option("--tolerance", o->tolerance, "Target relative force error (overrides [rays] tolerance)");
-  sub.add_option("--max-depth", o->max_depth, "Adaptive refinement levels (overrides [rays] max_depth)");
+  add_ray_options(sub, o->rays);
   sub.callback([o] { run(*o); });
 });
 

@@ -223,4 +223,20 @@ TEST_F(BuildCli, BadStepIsBadInput) {
   EXPECT_FALSE(fs::exists(dir_->path / "x.exr"));
 }
 
+// The shared ray options are checked, not silently ignored, by both commands that take them.
+TEST_F(BuildCli, BadRayOptionsAreBadInput) {
+  const std::string out = (dir_->path / "x.exr").string();
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--pixel", "-0.1"}, "--pixel -0.1"}, {{"--tolerance", "1.5"}, "--tolerance 1.5"},
+      {{"--max-depth", "9"}, "--max-depth 9"}};
+  for (const auto& [opts, text] : cases) {
+    std::vector<std::string> args = {model_->string(), "--step", "30", "--out", out};
+    args.insert(args.end(), opts.begin(), opts.end());
+    const Finished f = build_cli(args, dir_->path / "ray.err");
+    EXPECT_EQ(f.status, 2) << f.err;
+    EXPECT_TRUE(contains(f.err, text)) << f.err;
+    EXPECT_FALSE(fs::exists(out));
+  }
+}
+
 }  // namespace

@@ -1,0 +1,45 @@
+// Shared ray-accuracy options (cli/ray_options.hpp).
+#include "cli/ray_options.hpp"
+
+#include <cmath>
+
+#include "tables/text_io.hpp"
+#include "tables/input_error.hpp"
+
+namespace facetray::cli {
+
+void add_ray_options(CLI::App& sub, RayOptions& r) {
+  sub.add_option("--pixel", r.pixel, "Pixel size in model units (overrides [rays] pixel)");
+  sub.add_option("--tolerance", r.tolerance, "Target relative force error (overrides [rays] tolerance)");
+  sub.add_option("--max-depth", r.max_depth, "Adaptive refinement levels (overrides [rays] max_depth)");
+}
+
+SolverSettings solver_settings(const ModelSpec& spec, const RayOptions& r) {
+  SolverSettings s = settings_from_model(spec);
+  if (r.pixel) {
+    if (!(*r.pixel > 0.0) || !std::isfinite(*r.pixel))
+      throw InputError("--pixel " + text::shortest(*r.pixel) + ": expected a positive length in model units");
+    s.pixel = *r.pixel * spec.unit_scale;
+  }
+  if (r.tolerance) {
+    if (!(*r.tolerance > 0.0 && *r.tolerance < 1.0))
+      throw InputError("--tolerance " + text::shortest(*r.tolerance) + ": expected a relative accuracy in (0, 1)");
+    s.tolerance = *r.tolerance;
+  }
+  if (r.max_depth) {
+    if (*r.max_depth < 0 || *r.max_depth > 8)
+      throw InputError("--max-depth " + std::to_string(*r.max_depth) + ": expected an integer from 0 to 8");
+    s.max_depth = *r.max_depth;
+  }
+  return s;
+}
+
+std::string ray_options_text(const RayOptions& r) {
+  std::string c;
+  if (r.pixel) c += " --pixel " + text::shortest(*r.pixel);
+  if (r.tolerance) c += " --tolerance " + text::shortest(*r.tolerance);
+  if (r.max_depth) c += " --max-depth " + std::to_string(*r.max_depth);
+  return c;
+}
+
+}  // namespace facetray::cli

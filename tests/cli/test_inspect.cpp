@@ -11,31 +11,13 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "tests/run_cli.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Output {
-  int status = -1;  // exit status, -1 when the process did not exit normally
-  std::string out, err;
-};
-
-// Runs `facetray ARGS` with stdout and stderr captured in files of `dir`.
-Output facetray(const fs::path& dir, const std::string& args) {
-  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string cmd = "'" + std::string(FACETRAY_EXE) + "' " + args + " >'" + out.string() + "' 2>'" +
-                          err.string() + "'";
-  Output r;
-  const int raw = std::system(cmd.c_str());
-  if (raw != -1 && WIFEXITED(raw)) r.status = WEXITSTATUS(raw);
-  auto slurp = [](const fs::path& p) {
-    std::ifstream in(p);
-    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  };
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
+using Output = facetray::test::CliRun;
 
 // bbox [[min], [max]] equals the expected corners to round-off.
 void expect_bbox(const nlohmann::json& bbox, const std::array<double, 6>& expected) {
@@ -74,7 +56,7 @@ class InspectCli : public ::testing::Test {
 };
 
 TEST_F(InspectCli, MissingMeshExitsWithStatus2AndNamesTheFile) {
-  const Output r = facetray(dir_, "inspect '" + (dir_ / "nowhere.obj").string() + "'");
+  const Output r = facetray::test::run_facetray("inspect '" + (dir_ / "nowhere.obj").string() + "'");
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_NE(r.err.find("nowhere.obj"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("not found"), std::string::npos) << r.err;
@@ -85,20 +67,20 @@ TEST_F(InspectCli, MissingMeshInsideAModelExitsWithStatus2) {
   const auto model = write("m.toml",
                            "name = \"x\"\n[materials.m]\ndiffuse = 0.5\n"
                            "[[components]]\nname = \"bus\"\nmesh = \"gone.obj\"\nmaterial = \"m\"\n");
-  const Output r = facetray(dir_, "inspect '" + model.string() + "'");
+  const Output r = facetray::test::run_facetray("inspect '" + model.string() + "'");
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_NE(r.err.find("gone.obj"), std::string::npos) << r.err;
 }
 
 TEST_F(InspectCli, GarbageMeshExitsWithStatus2) {
   const auto junk = write("junk.obj", "this is not a mesh\n");
-  const Output r = facetray(dir_, "inspect '" + junk.string() + "'");
+  const Output r = facetray::test::run_facetray("inspect '" + junk.string() + "'");
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_NE(r.err.find("junk.obj"), std::string::npos) << r.err;
 }
 
 TEST_F(InspectCli, JsonForABareMesh) {
-  const Output r = facetray(dir_, "inspect --json '" + cube("cube.obj", 1.0).string() + "'");
+  const Output r = facetray::test::run_facetray("inspect --json '" + cube("cube.obj", 1.0).string() + "'");
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j.at("triangles").get<int>(), 12);
@@ -127,7 +109,7 @@ TEST_F(InspectCli, JsonForAMillimetreModel) {
                            "[materials.paint]\ndiffuse = 0.5\n"
                            "[[components]]\nname = \"box\"\nmesh = \"cube_mm.obj\"\nmaterial = \"paint\"\n"
                            "translate = [0.0, 0.0, 2000.0]\n");
-  const Output r = facetray(dir_, "inspect --json '" + model.string() + "'");
+  const Output r = facetray::test::run_facetray("inspect --json '" + model.string() + "'");
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j.at("name"), "mm");
@@ -141,7 +123,7 @@ TEST_F(InspectCli, JsonForAMillimetreModel) {
 
 TEST_F(InspectCli, LroBusJsonCountsAndWarnsAboutTheMissingMtl) {
   const fs::path bus = fs::path(FACETRAY_TEST_DATA) / "lro" / "bus.obj";
-  const Output r = facetray(dir_, "inspect --json '" + bus.string() + "'");
+  const Output r = facetray::test::run_facetray("inspect --json '" + bus.string() + "'");
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   // 5,362 triangles after fan triangulation (tests/data/README.md); dropped ones are accounted for.
@@ -153,7 +135,7 @@ TEST_F(InspectCli, LroBusJsonCountsAndWarnsAboutTheMissingMtl) {
 }
 
 TEST_F(InspectCli, TextOutput) {
-  const Output r = facetray(dir_, "inspect '" + cube("cube.obj", 1.0).string() + "'");
+  const Output r = facetray::test::run_facetray("inspect '" + cube("cube.obj", 1.0).string() + "'");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("triangles   12 "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("orientation outward"), std::string::npos) << r.out;

@@ -9,30 +9,17 @@
 #include <iterator>
 #include <string>
 
+#include "tests/run_cli.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
 const fs::path kModels = fs::path(FACETRAY_TEST_DATA) / "models";
 
-struct CliRun {
-  int status = -1;     // exit status, -1 when the process did not exit normally
-  std::string err;     // everything written to stderr
-};
+using facetray::test::CliRun;
 
-// Runs the CLI with stdout discarded and stderr captured through the pipe.
-CliRun run_inspect(const fs::path& model) {
-  const std::string cmd = "'" + std::string(FACETRAY_EXE) + "' inspect '" + model.string() + "' 2>&1 1>/dev/null";
-  CliRun r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf{};
-  size_t n = 0;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.err.append(buf.data(), n);
-  const int raw = pclose(pipe);
-  if (raw != -1 && WIFEXITED(raw)) r.status = WEXITSTATUS(raw);
-  return r;
-}
+CliRun run_inspect(const fs::path& model) { return facetray::test::run_facetray("inspect '" + model.string() + "'"); }
 
 // 1-based line of the first line of the file that contains `needle`: the truth for the reported line.
 int line_in_file(const fs::path& file, const std::string& needle) {

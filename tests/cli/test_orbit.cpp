@@ -18,6 +18,7 @@
 
 #include "tables/exr_io.hpp"
 #include "tables/table_data.hpp"
+#include "tests/run_cli.hpp"
 
 namespace fs = std::filesystem;
 
@@ -82,26 +83,9 @@ facetray::TableData cube_table() {
   return t;
 }
 
-struct CliRun {
-  int status = -1;
-  std::string out, err;
-};
+using facetray::test::CliRun;
 
-CliRun run(const std::string& args) {
-  const fs::path err = fs::temp_directory_path() / "facetray_orbit_stderr.txt";
-  const std::string cmd = "'" + std::string(FACETRAY_EXE) + "' orbit " + args + " 2>'" + err.string() + "'";
-  CliRun r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf{};
-  size_t n = 0;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-  const int raw = pclose(pipe);
-  if (raw != -1 && WIFEXITED(raw)) r.status = WEXITSTATUS(raw);
-  std::ifstream e(err);
-  r.err.assign(std::istreambuf_iterator<char>(e), {});
-  return r;
-}
+CliRun run(const std::string& args) { return facetray::test::run_facetray("orbit " + args); }
 
 class OrbitCli : public ::testing::Test {
  protected:

@@ -17,31 +17,13 @@
 
 #include "tables/exr_io.hpp"
 #include "tables/table_data.hpp"
+#include "tests/run_cli.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Output {
-  int status = -1;
-  std::string out, err;
-};
-
-Output run_facetray(const fs::path& dir, const std::string& args) {
-  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string cmd = "'" + std::string(FACETRAY_EXE) + "' " + args + " >'" + out.string() + "' 2>'" +
-                          err.string() + "'";
-  Output r;
-  const int raw = std::system(cmd.c_str());
-  if (raw != -1 && WIFEXITED(raw)) r.status = WEXITSTATUS(raw);
-  auto slurp = [](const fs::path& p) {
-    std::ifstream in(p);
-    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  };
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
+using Output = facetray::test::CliRun;
 
 // Decoded with the system libpng (simplified API). test_cli does not link libpng, so it is opened at run time.
 struct Decoded {
@@ -130,7 +112,7 @@ class PlotCli : public ::testing::Test {
 
 TEST_F(PlotCli, SignedChannelIsDivergingWithNorthUp) {
   const fs::path table = analytic_table(), png = dir_ / "map.png";
-  const Output r = run_facetray(dir_, "plot '" + table.string() + "' --channel srp.torque.z --out '" + png.string() + "'");
+  const Output r = facetray::test::run_facetray("plot '" + table.string() + "' --channel srp.torque.z --out '" + png.string() + "'");
   ASSERT_EQ(r.status, 0) << r.err;
   const Decoded d = decode_png(png);
   ASSERT_TRUE(d.error.empty()) << d.error;
@@ -156,7 +138,7 @@ TEST_F(PlotCli, SignedChannelIsDivergingWithNorthUp) {
 
 TEST_F(PlotCli, AzimuthRunsLeftToRight) {
   const fs::path table = analytic_table(), png = dir_ / "y.png";
-  const Output r = run_facetray(dir_, "plot '" + table.string() + "' --channel srp.torque.y --width 800 --out '" +
+  const Output r = facetray::test::run_facetray("plot '" + table.string() + "' --channel srp.torque.y --width 800 --out '" +
                                           png.string() + "'");
   ASSERT_EQ(r.status, 0) << r.err;
   const Decoded d = decode_png(png);
@@ -177,7 +159,7 @@ TEST_F(PlotCli, AzimuthRunsLeftToRight) {
 
 TEST_F(PlotCli, MagnitudeUsesSequentialMap) {
   const fs::path table = analytic_table(), png = dir_ / "mag.png";
-  const Output r = run_facetray(dir_, "plot '" + table.string() + "' --channel '|srp.torque|' --out '" + png.string() + "'");
+  const Output r = facetray::test::run_facetray("plot '" + table.string() + "' --channel '|srp.torque|' --out '" + png.string() + "'");
   ASSERT_EQ(r.status, 0) << r.err;
   const Decoded d = decode_png(png);
   ASSERT_TRUE(d.error.empty()) << d.error;
@@ -186,7 +168,7 @@ TEST_F(PlotCli, MagnitudeUsesSequentialMap) {
   for (int y = 0; y < d.height; ++y) EXPECT_FALSE(warm(d.at(d.width / 2, y))) << "row " << y;
   // lit_area = 1 + x varies over the sphere: a non-uniform viridis map.
   const fs::path lit = dir_ / "lit.png";
-  ASSERT_EQ(run_facetray(dir_, "plot '" + table.string() + "' --channel lit_area --out '" + lit.string() + "'").status, 0);
+  ASSERT_EQ(facetray::test::run_facetray("plot '" + table.string() + "' --channel lit_area --out '" + lit.string() + "'").status, 0);
   const Decoded l = decode_png(lit);
   ASSERT_TRUE(l.error.empty()) << l.error;
   EXPECT_GT(distinct_colours(l), 50u);
@@ -195,19 +177,19 @@ TEST_F(PlotCli, MagnitudeUsesSequentialMap) {
 TEST_F(PlotCli, BadInputExitsTwoAndWritesNothing) {
   const fs::path table = analytic_table();
   const fs::path png = dir_ / "out.png";
-  Output r = run_facetray(dir_, "plot '" + table.string() + "' --channel srp.torqe.z --out '" + png.string() + "'");
+  Output r = facetray::test::run_facetray("plot '" + table.string() + "' --channel srp.torqe.z --out '" + png.string() + "'");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("no channel 'srp.torqe.z'"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("srp.torque.z"), std::string::npos) << r.err;  // suggested
   EXPECT_FALSE(fs::exists(png));
 
-  r = run_facetray(dir_, "plot '" + (dir_ / "missing.exr").string() + "' --out '" + png.string() + "'");
+  r = facetray::test::run_facetray("plot '" + (dir_ / "missing.exr").string() + "' --out '" + png.string() + "'");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("missing.exr"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(png));
 
   const fs::path nowhere = dir_ / "no-such-folder" / "map.png";
-  r = run_facetray(dir_, "plot '" + table.string() + "' --out '" + nowhere.string() + "'");
+  r = facetray::test::run_facetray("plot '" + table.string() + "' --out '" + nowhere.string() + "'");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("no-such-folder"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(nowhere.parent_path()));
@@ -215,7 +197,7 @@ TEST_F(PlotCli, BadInputExitsTwoAndWritesNothing) {
 
 TEST_F(PlotCli, ViewWritesPictureAndLitFraction) {
   const fs::path model = fs::path(FACETRAY_TEST_DATA) / "models" / "demo-sat.toml", png = dir_ / "view.png";
-  const Output r = run_facetray(dir_, "view '" + model.string() + "' --dir 1,0.3,0.5 --from 0.2,-1,0.4 --width 400 --out '" +
+  const Output r = facetray::test::run_facetray("view '" + model.string() + "' --dir 1,0.3,0.5 --from 0.2,-1,0.4 --width 400 --out '" +
                                           png.string() + "'");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("lit fraction"), std::string::npos) << r.out;
@@ -225,7 +207,7 @@ TEST_F(PlotCli, ViewWritesPictureAndLitFraction) {
   EXPECT_GT(d.height, 400);  // the square picture plus the legend strip
   EXPECT_GT(distinct_colours(d), 20u);
 
-  const Output bad = run_facetray(dir_, "view '" + model.string() + "' --dir 0,0,0 --out '" + png.string() + "'");
+  const Output bad = facetray::test::run_facetray("view '" + model.string() + "' --dir 0,0,0 --out '" + png.string() + "'");
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("--dir"), std::string::npos) << bad.err;
 }

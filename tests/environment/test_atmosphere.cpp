@@ -8,30 +8,11 @@
 
 #include "environment/atmosphere.hpp"
 #include "tables/input_error.hpp"
+#include "env_test_support.hpp"
 
 using namespace facetray;
 using namespace facetray::env;
-
-namespace {
-
-std::filesystem::path write_temp(const std::string& name, const std::string& text) {
-  const auto path = std::filesystem::temp_directory_path() / ("facetray_env_" + name);
-  std::ofstream(path) << text;
-  return path;
-}
-
-// Asserts that `f` throws InputError whose message contains every fragment.
-template <class F>
-void expect_input_error(F&& f, std::initializer_list<std::string> fragments) {
-  try {
-    f();
-    ADD_FAILURE() << "expected InputError";
-  } catch (const InputError& e) {
-    for (const auto& frag : fragments) EXPECT_NE(std::string(e.what()).find(frag), std::string::npos) << e.what();
-  }
-}
-
-}  // namespace
+using namespace facetray::env_test;
 
 TEST(ExponentialAtmosphere, BandBaseDensitiesAreVallado74) {
   // Vallado Table 7-4: (h0 km, rho0 kg/m^3), typed from the book.

@@ -9,29 +9,15 @@
 #include "environment/attitude.hpp"
 #include "environment/frames.hpp"
 #include "tables/input_error.hpp"
+#include "env_test_support.hpp"
 
 using namespace facetray;
 using namespace facetray::env;
+using namespace facetray::env_test;
 
 namespace {
 
 constexpr double kD = M_PI / 180.0;
-
-std::filesystem::path write_temp(const std::string& name, const std::string& text) {
-  const auto path = std::filesystem::temp_directory_path() / ("facetray_env_" + name);
-  std::ofstream(path) << text;
-  return path;
-}
-
-template <class F>
-void expect_input_error(F&& f, std::initializer_list<std::string> fragments) {
-  try {
-    f();
-    ADD_FAILURE() << "expected InputError";
-  } catch (const InputError& e) {
-    for (const auto& frag : fragments) EXPECT_NE(std::string(e.what()).find(frag), std::string::npos) << e.what();
-  }
-}
 
 // Body axis k (0 = x) expressed in ECI for attitude q: row k of A_BN.
 Eigen::Vector3d body_axis(const Eigen::Quaterniond& q, int k) { return dcm_from_quaternion(q).row(k).transpose(); }

@@ -9,23 +9,15 @@
 #include "environment/frames.hpp"
 #include "environment/orbit.hpp"
 #include "tables/input_error.hpp"
+#include "env_test_support.hpp"
 
 using namespace facetray;
 using namespace facetray::env;
+using namespace facetray::env_test;
 
 namespace {
 
 constexpr double kMu = 3.986004418e14, kRe = 6378137.0, kD = M_PI / 180.0;
-
-template <class F>
-void expect_input_error(F&& f, std::initializer_list<std::string> fragments) {
-  try {
-    f();
-    ADD_FAILURE() << "expected InputError";
-  } catch (const InputError& e) {
-    for (const auto& frag : fragments) EXPECT_NE(std::string(e.what()).find(frag), std::string::npos) << e.what();
-  }
-}
 
 KeplerElements elements(double a, double e, double i_deg, double raan_deg, double argp_deg, double nu_deg) {
   KeplerElements el;

@@ -12,26 +12,17 @@
 
 #include "tables/analytic_tables.hpp"
 #include "tables/exr_io.hpp"
+#include "tests/run_cli.hpp"
 
 namespace fs = std::filesystem;
 using namespace facetray;
 
 namespace {
 
-struct CliRun {
-  int code;
-  std::string out;
-};
+using test::CliRun;
 
-CliRun run_cli(const std::string& args) {
-  const fs::path out = fs::temp_directory_path() / ("facetray_cli_out_" + std::to_string(::getpid()));
-  const int status = std::system((std::string(FACETRAY_EXE) + " " + args + " > '" + out.string() + "' 2>&1").c_str());
-  std::ifstream in(out);
-  std::stringstream s;
-  s << in.rdbuf();
-  fs::remove(out);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, s.str()};
-}
+// Errors go to stderr, results to stdout: each check reads the stream the contract puts it on.
+CliRun run_cli(const std::string& args) { return test::run_facetray(args); }
 
 class CliTable : public ::testing::Test {
  protected:
@@ -57,7 +48,7 @@ TEST_F(CliTable, QueryJsonMatchesTheCubeLawAtGridNodes) {
   // +x lights the +x face only: F = -A (1 + rho_s + 2/3 rho_d) x with A = 4, rho_s 0.05, rho_d 0.1; the direction
   // is normalised by the CLI, so 2,0,0 is +x. Drag: F = -C_D A x with C_D 2.2.
   const CliRun r = run_cli("query '" + table.string() + "' --dir 2,0,0 --dir=-1,0,0 --json");
-  ASSERT_EQ(r.code, 0) << r.out;
+  ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["results"].size(), 2u);
   const auto& a = j["results"][0];
@@ -75,7 +66,7 @@ TEST_F(CliTable, QueryJsonMatchesTheCubeLawAtGridNodes) {
 TEST_F(CliTable, QueryComMovesTorquesAndReadsDirectionFiles) {
   std::ofstream(dir / "dirs.txt") << "# directions\n\n0, 0, 3   # up\n1,0,0\n";
   const CliRun r = run_cli("query '" + table.string() + "' --dirs '" + (dir / "dirs.txt").string() + "' --com 0,0,1 --json");
-  ASSERT_EQ(r.code, 0) << r.out;
+  ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["results"].size(), 2u);
   EXPECT_EQ(j["reference_point"][2].get<double>(), 1.0);
@@ -87,29 +78,29 @@ TEST_F(CliTable, QueryComMovesTorquesAndReadsDirectionFiles) {
 TEST_F(CliTable, BadDirectionsExitTwoNamingFileAndLine) {
   std::ofstream(dir / "bad.txt") << "1,0,0\n# fine\n0,0,0\n";
   CliRun r = run_cli("query '" + table.string() + "' --dirs '" + (dir / "bad.txt").string() + "'");
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.out.find("bad.txt:3"), std::string::npos) << r.out;
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("bad.txt:3"), std::string::npos) << r.err;
   std::ofstream(dir / "nan.txt") << "nan,0,1\n";
   r = run_cli("query '" + table.string() + "' --dirs '" + (dir / "nan.txt").string() + "'");
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.out.find("nan.txt:1"), std::string::npos) << r.out;
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("nan.txt:1"), std::string::npos) << r.err;
   std::ofstream(dir / "short.txt") << "\n1,0\n";
   r = run_cli("query '" + table.string() + "' --dirs '" + (dir / "short.txt").string() + "'");
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.out.find("short.txt:2"), std::string::npos) << r.out;
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("short.txt:2"), std::string::npos) << r.err;
   r = run_cli("query '" + table.string() + "' --dir 1,x,0");
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.out.find("--dir"), std::string::npos) << r.out;
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--dir"), std::string::npos) << r.err;
   r = run_cli("query '" + table.string() + "'");
-  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.status, 2);
   r = run_cli("query '" + (dir / "absent.exr").string() + "' --dir 1,0,0");
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.out.find("absent.exr"), std::string::npos) << r.out;
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("absent.exr"), std::string::npos) << r.err;
 }
 
 TEST_F(CliTable, InfoJsonDescribesTheTable) {
   const CliRun r = run_cli("info '" + table.string() + "' --json");
-  ASSERT_EQ(r.code, 0) << r.out;
+  ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["grid"]["n_az"].get<int>(), 37);
   EXPECT_EQ(j["grid"]["n_el"].get<int>(), 19);
@@ -127,6 +118,6 @@ TEST_F(CliTable, InfoJsonDescribesTheTable) {
     }
   EXPECT_TRUE(saw_lit);
   const CliRun text = run_cli("info '" + table.string() + "'");
-  EXPECT_EQ(text.code, 0);
+  EXPECT_EQ(text.status, 0);
   EXPECT_NE(text.out.find("37 azimuths x 19 elevations"), std::string::npos) << text.out;
 }

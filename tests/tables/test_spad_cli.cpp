@@ -8,28 +8,15 @@
 #include "table_test_support.hpp"
 #include "tables/csv_io.hpp"
 #include "tables/spad_io.hpp"
+#include "tests/run_cli.hpp"
 
 namespace facetray {
 namespace {
 
 using namespace facetray::test;
 
-struct CliRun {
-  int status = -1;  // exit status; -1 if the process did not exit normally
-  std::string out, err;
-};
-
-CliRun facetray_cli(const ScratchDir& dir, const std::string& args) {
-  const auto out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string cmd = "cd '" + dir.path.string() + "' && '" + std::string(FACETRAY_EXE) + "' " + args + " >'" +
-                          out.string() + "' 2>'" + err.string() + "'";
-  CliRun r;
-  const int raw = std::system(cmd.c_str());
-  if (raw != -1 && WIFEXITED(raw)) r.status = WEXITSTATUS(raw);
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
+// Runs in the scratch folder, so relative output names land there.
+CliRun facetray_cli(const ScratchDir& dir, const std::string& args) { return run_facetray(args, dir.path); }
 
 class SpadCli : public ::testing::Test {
  protected:

@@ -1,5 +1,7 @@
 // build_geometry: read every component's mesh, place it in the body frame in metres, bind materials, drop
 // degenerate triangles, run the mesh checks, and lay the triangles out contiguously per component.
+#include <malloc.h>
+
 #include <Eigen/Geometry>
 #include <cmath>
 #include <set>
@@ -104,11 +106,11 @@ Part make_part(const ModelSpec& spec, const ComponentSpec& c, std::vector<std::s
   // Place in the body frame: v' = R * (unit_scale * v) + translate (translate is already in metres).
   const Eigen::Matrix3d rot = euler_xyz_deg(c.rotate_deg);
   Part part;
-  std::vector<Eigen::Vector3d> placed(raw.vertices.size());
+  std::vector<Eigen::Vector3d> placed = std::move(raw.vertices);  // transformed in place: no second copy
   Eigen::AlignedBox3d box;
-  for (size_t i = 0; i < raw.vertices.size(); ++i) {
-    placed[i] = rot * (spec.unit_scale * raw.vertices[i]) + c.translate;
-    box.extend(placed[i]);
+  for (auto& p : placed) {
+    p = rot * (spec.unit_scale * p) + c.translate;
+    box.extend(p);
   }
   const double diag = box.diagonal().norm();
   const std::vector<uint32_t> weld = checks::weld_vertices(placed, checks::kWeldRelativeTolerance * diag);
@@ -191,13 +193,36 @@ Geometry build_geometry(const ModelSpec& spec) {
   Geometry g;
   g.spec = spec;
   g.warnings = spec.warnings;
+  // Two passes: every component is read, cleaned and checked first (28 B per triangle), then the arrays are
+  // allocated once at their exact size and each part is freed as soon as it is copied. Growing the arrays
+  // component by component instead copies them, briefly holding twice the geometry.
+  std::vector<Part> parts;
+  std::vector<uint16_t> backs;
+  size_t vertex_total = 0, triangle_total = 0;
+  for (const ComponentSpec& c : spec.components) {
+    if (!c.translate.allFinite() || !c.rotate_deg.allFinite())
+      throw InputError(located(file, c.line, "component '" + c.name + "': translate/rotate must be finite"));
+    parts.push_back(make_part(spec, c, g.warnings));
+    backs.push_back(c.back_material ? material_id(spec, c, *c.back_material, "back_material") : 0);
+    vertex_total += parts.back().vertices.size();
+    triangle_total += parts.back().triangles.size();
+  }
+  if (vertex_total > UINT32_MAX || triangle_total > UINT32_MAX)
+    throw InputError(located(file, 0, "more than 4294967295 vertices or triangles in all"));
+  g.vertices.reserve(vertex_total);
+  g.triangles.reserve(triangle_total);
+  g.component.reserve(triangle_total);
+  g.front_material.reserve(triangle_total);
+  g.back_material.reserve(triangle_total);
+  g.area.reserve(triangle_total);
+  g.normal.reserve(triangle_total);
+  g.two_sided.reserve(triangle_total);
+
   std::vector<std::string> orientations;
   for (size_t ci = 0; ci < spec.components.size(); ++ci) {
     const ComponentSpec& c = spec.components[ci];
-    if (!c.translate.allFinite() || !c.rotate_deg.allFinite())
-      throw InputError(located(file, c.line, "component '" + c.name + "': translate/rotate must be finite"));
-    Part part = make_part(spec, c, g.warnings);
-    const uint16_t back = c.back_material ? material_id(spec, c, *c.back_material, "back_material") : 0;
+    Part part = std::move(parts[ci]);
+    const uint16_t back = backs[ci];
 
     ComponentInfo info;
     info.name = c.name;
@@ -230,9 +255,14 @@ Geometry build_geometry(const ModelSpec& spec) {
     g.nonmanifold_edges += part.check.nonmanifold_edges;
     orientations.push_back(info.orientation);
     g.components.push_back(std::move(info));
+    const bool large = part.triangles.size() > 50'000;
+    part = Part{};
+    if (large) malloc_trim(0);  // hand the copied part back to the OS before the next one is copied
   }
   g.orientation = checks::combine_orientations(orientations);
   g.units_warning = checks::units_warning(g.bbox().diagonal().norm());
+  // The meshes' and checks' freed heap would otherwise stay resident under the Embree build that follows.
+  malloc_trim(0);
   return g;
 }
 

@@ -1,6 +1,11 @@
-// RAII Embree device and scene: one triangle geometry, robust traversal, high build quality (docs/geometry.md).
+// RAII Embree device and scene: one triangle geometry, robust traversal, high build quality (docs/geometry.md);
+// the index buffer is the Geometry's own triangle array.
 #include "geometry/scene.hpp"
 
+#include <malloc.h>
+
+#include <array>
+#include <cstdint>
 #include <mutex>
 #include <stdexcept>
 #include <string>
@@ -56,6 +61,8 @@ EmbreeDevice::~EmbreeDevice() {
 }
 
 Scene::Scene(const Geometry& geometry) : geometry_(geometry), device_(shared_device()) {
+  // Heap freed by the caller (mesh import, grouping) would otherwise stay resident under Embree's own memory.
+  malloc_trim(0);
   RTCDevice dev = device_->get();
   embree_error.clear();
   scene_ = rtcNewScene(dev);
@@ -70,20 +77,27 @@ Scene::Scene(const Geometry& geometry) : geometry_(geometry), device_(shared_dev
       RTCGeometry geom = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_TRIANGLE);
       throw_if_embree_failed(dev, "rtcNewGeometry");
       rtcSetGeometryBuildQuality(geom, RTC_BUILD_QUALITY_HIGH);
+      // Vertices: Embree traces float; the geometry keeps double. Its own buffer is padded for 16-byte loads.
       auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
                                                             3 * sizeof(float), geometry.vertices.size()));
-      auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0,
-                                                                 RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
-                                                                 geometry.triangles.size()));
-      if (v == nullptr || idx == nullptr) {
+      if (v == nullptr) {
         rtcReleaseGeometry(geom);
         throw_if_embree_failed(dev, "rtcSetNewGeometryBuffer");
         throw std::runtime_error("rtcSetNewGeometryBuffer: out of memory");
       }
       for (size_t i = 0; i < geometry.vertices.size(); ++i)
         for (int k = 0; k < 3; ++k) v[3 * i + k] = static_cast<float>(geometry.vertices[i][k]);
-      for (size_t t = 0; t < geometry.triangles.size(); ++t)
-        for (int k = 0; k < 3; ++k) idx[3 * t + k] = geometry.triangles[t][k];
+      // Indices: std::array<uint32_t, 3> is 12 contiguous bytes, exactly RTC_FORMAT_UINT3, so Embree reads the
+      // geometry's own array (which outlives the scene: Scene keeps a reference to the Geometry anyway).
+      static_assert(sizeof(std::array<uint32_t, 3>) == 3 * sizeof(unsigned));
+      rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, geometry.triangles.data(), 0,
+                                 3 * sizeof(unsigned), geometry.triangles.size());
+      try {
+        throw_if_embree_failed(dev, "rtcSetSharedGeometryBuffer");
+      } catch (...) {
+        rtcReleaseGeometry(geom);
+        throw;
+      }
       rtcCommitGeometry(geom);
       const unsigned id = rtcAttachGeometry(scene_, geom);  // first and only geometry: geomID 0
       rtcReleaseGeometry(geom);
@@ -92,6 +106,7 @@ Scene::Scene(const Geometry& geometry) : geometry_(geometry), device_(shared_dev
     }
     rtcCommitScene(scene_);
     throw_if_embree_failed(dev, "rtcCommitScene");
+    malloc_trim(0);  // the builder's temporary arrays
   } catch (...) {
     rtcReleaseScene(scene_);
     scene_ = nullptr;

@@ -20,7 +20,8 @@ class EmbreeDevice {
   RTCDevice device_ = nullptr;
 };
 
-// One committed Embree scene holding every triangle of the geometry as a single mesh (geomID 0).
+// One committed Embree scene holding every triangle of the geometry as a single mesh (geomID 0). Embree reads
+// geometry.triangles in place (a shared index buffer), so the Geometry must outlive the Scene unchanged.
 class Scene {
  public:
   explicit Scene(const Geometry& geometry);

@@ -2,7 +2,9 @@
 //
 // Each measurement runs in a fresh child process (this executable again, with --child ROLE), so one stage's
 // peak never hides in another's; the child prints its getrusage peak as one JSON line. "baseline" is a child
-// that only starts (libraries mapped), subtracted so the figure is what the model itself costs.
+// that only starts (libraries mapped), subtracted so the figure is what the model itself costs. "Retained" is the
+// RSS after a stage once malloc_trim has returned freed heap: the live data, not what glibc happens to keep.
+#include <malloc.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -24,7 +26,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// Resident set now, after handing freed heap back to the OS, so that it counts live data only.
 uint64_t current_rss_bytes() {
+  malloc_trim(0);
   std::ifstream f("/proc/self/statm");
   uint64_t size = 0, resident = 0;
   f >> size >> resident;

@@ -48,7 +48,7 @@ if(NOT FACETRAY_RUNTIME_ONLY)
   target_include_directories(facetray_geometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                              PRIVATE ${TINYGLTF_INCLUDE_DIR} ${draco_INCLUDE_DIRS})
   target_link_libraries(facetray_geometry
-    PUBLIC Eigen3::Eigen embree
+    PUBLIC facetray_runtime Eigen3::Eigen embree
     PRIVATE assimp::assimp tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json draco::draco)
 
   # --- solver: rays, facet physics, per-direction sums, parallel table builder

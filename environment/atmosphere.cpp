@@ -97,15 +97,15 @@ TabulatedAtmosphere TabulatedAtmosphere::from_csv(const std::filesystem::path& p
   for (const auto& row : rows) {
     const double alt_km = row.values[0], d = row.values[1];
     if (!(d > 0.0))
-      throw InputError(at_line(file, row.line, "density " + std::to_string(d) + " kg/m^3 must be positive"));
+      throw InputError(located(file, row.line, "density " + std::to_string(d) + " kg/m^3 must be positive"));
     if (!h.empty() && !(alt_km * 1000.0 > h.back()))
       throw InputError(
-          at_line(file, row.line,
+          located(file, row.line,
                   "altitude " + std::to_string(alt_km) + " km does not increase (altitudes must strictly increase)"));
     h.push_back(alt_km * 1000.0);
     rho.push_back(d);
   }
-  if (h.size() < 2) throw InputError(at_line(file, 0, "an atmosphere table needs at least two data rows"));
+  if (h.size() < 2) throw InputError(located(file, 0, "an atmosphere table needs at least two data rows"));
   return TabulatedAtmosphere(std::move(h), std::move(rho), file);
 }
 

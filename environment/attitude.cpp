@@ -169,16 +169,16 @@ CsvAttitude::CsvAttitude(const std::filesystem::path& path, double norm_toleranc
     Eigen::Quaterniond q(row.values[1], row.values[2], row.values[3], row.values[4]);
     const double n = q.norm();
     if (!(std::abs(n - 1.0) <= norm_tolerance))
-      throw InputError(at_line(file_, row.line,
+      throw InputError(located(file_, row.line,
                                "quaternion norm " + num(n) + " differs from 1 by more than " + num(norm_tolerance) +
                                    " (expected a unit q = [w, x, y, z])"));
     if (!times_.empty() && !(t > times_.back()))
-      throw InputError(at_line(file_, row.line,
+      throw InputError(located(file_, row.line,
                                "time " + num(t) + " s does not increase (previous row: " + num(times_.back()) + " s)"));
     times_.push_back(t);
     q_.push_back(q.normalized());
   }
-  if (times_.size() < 2) throw InputError(at_line(file_, 0, "an attitude history needs at least two rows"));
+  if (times_.size() < 2) throw InputError(located(file_, 0, "an attitude history needs at least two rows"));
 }
 
 Eigen::Quaterniond CsvAttitude::attitude(const AttitudeInput& in) const {

@@ -42,16 +42,10 @@ bool parse_number(const std::string& field, double& out) {
 
 }  // namespace
 
-std::string at_line(const std::string& file, int line, const std::string& message) {
-  std::string out = file;
-  if (line > 0) out += ":" + std::to_string(line);
-  return out + ": " + message;
-}
-
 std::vector<CsvRow> read_numeric_csv(const std::filesystem::path& path, size_t columns, const std::string& what) {
   const std::string file = path.string();
   std::ifstream in(path);
-  if (!in) throw InputError(at_line(file, 0, "cannot open file (expected CSV with columns " + what + ")"));
+  if (!in) throw InputError(located(file, 0, "cannot open file (expected CSV with columns " + what + ")"));
   std::vector<CsvRow> rows;
   std::string text;
   int line = 0;
@@ -70,22 +64,22 @@ std::vector<CsvRow> read_numeric_csv(const std::filesystem::path& path, size_t c
     }
     seen_first = true;
     if (fields.size() != columns)
-      throw InputError(at_line(file, line,
+      throw InputError(located(file, line,
                                "expected " + std::to_string(columns) + " comma-separated numbers (" + what + "), got " +
                                    std::to_string(fields.size()) + " fields"));
     for (size_t k = 0; k < fields.size(); ++k) {
       if (!parse_number(fields[k], values[k]))
         throw InputError(
-            at_line(file, line,
+            located(file, line,
                     "field " + std::to_string(k + 1) + " '" + fields[k] + "' is not a number (columns " + what + ")"));
       if (!std::isfinite(values[k]))
         throw InputError(
-            at_line(file, line,
+            located(file, line,
                     "field " + std::to_string(k + 1) + " '" + fields[k] + "' is not finite (columns " + what + ")"));
     }
     rows.push_back({line, std::move(values)});
   }
-  if (rows.empty()) throw InputError(at_line(file, 0, "no data rows (expected columns " + what + ")"));
+  if (rows.empty()) throw InputError(located(file, 0, "no data rows (expected columns " + what + ")"));
   return rows;
 }
 

@@ -12,9 +12,6 @@ struct CsvRow {
   std::vector<double> values;  // exactly the requested number of finite numbers
 };
 
-// "file:line: message" (line omitted when 0); the environment's copy of the project-wide message shape.
-std::string at_line(const std::string& file, int line, const std::string& message);
-
 // Every data row of a comma-separated file with exactly `columns` finite numbers per row. Blank lines and lines
 // starting with '#' are skipped; the first other line may be a header (any field that is not a number). `what`
 // names the columns for messages, e.g. "altitude_km, density_kg_m3". Throws InputError (file:line) on a missing

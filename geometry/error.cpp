@@ -1,4 +1,4 @@
-// Uniform "file:line: message" errors and typo suggestions for bad user input (geometry/error.hpp).
+// Typo suggestions for bad user input (geometry/error.hpp).
 #include "geometry/error.hpp"
 
 #include <algorithm>
@@ -6,14 +6,6 @@
 #include <limits>
 
 namespace facetray {
-
-std::string located(const std::string& file, int line, const std::string& message) {
-  std::string out = file;
-  if (line > 0) out += ":" + std::to_string(line);
-  out += ": ";
-  out += message;
-  return out;
-}
 
 namespace {
 

@@ -7,9 +7,6 @@
 
 namespace facetray {
 
-// Builds "file:line: message" (line omitted when 0) so every error reads the same way.
-std::string located(const std::string& file, int line, const std::string& message);
-
 // Closest candidate by edit distance, or "" when none is near enough to be a plausible typo.
 std::string closest_match(const std::string& word, const std::vector<std::string>& candidates);
 

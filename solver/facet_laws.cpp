@@ -128,8 +128,7 @@ std::optional<DragModel> drag_model_from_string(const std::string& name) {
 }
 
 DragEnvironment resolve_drag(const DragSpec& spec, const std::string& file) {
-  // Built inline (same "file:line: message" shape as located()) so this does not depend on geometry/error.cpp.
-  const std::string where = file + (spec.line > 0 ? ":" + std::to_string(spec.line) : std::string()) + ": ";
+  const std::string where = located(file, spec.line, "");
   const auto model = drag_model_from_string(spec.model);
   if (!model)
     throw InputError(where + "[drag] key 'model': unknown model '" + spec.model +

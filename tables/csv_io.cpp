@@ -78,7 +78,7 @@ std::optional<float> parse_value(std::string_view tok) {
 }
 
 [[noreturn]] void fail_at(const std::filesystem::path& path, size_t k, const std::string& msg) {
-  throw InputError(text::located(path, static_cast<int>(k) + 1, msg));
+  throw InputError(located(path, static_cast<int>(k) + 1, msg));
 }
 
 void check_table(const TableData& t, const std::string& where) {
@@ -137,7 +137,7 @@ void write_csv(const TableData& t, const std::filesystem::path& path) {
 TableData read_csv(const std::filesystem::path& path) {
   const auto lines = text::read_lines(path);
   auto fail = [&](size_t line_index, const std::string& msg) { fail_at(path, line_index, msg); };
-  if (lines.empty()) throw InputError(text::located(path, 0, "empty file: not a facetray CSV table"));
+  if (lines.empty()) throw InputError(located(path, 0, "empty file: not a facetray CSV table"));
   TableData t;
   std::map<std::string, std::pair<std::string, size_t>> keys;  // header key -> (value, line index)
   size_t k = 0;

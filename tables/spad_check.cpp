@@ -87,11 +87,11 @@ class Checker {
  private:
   void report(int line, const std::string& msg) {
     ++count_;
-    if (out_.size() < kMaxReports) out_.push_back(text::located(path_, line, msg));
+    if (out_.size() < kMaxReports) out_.push_back(located(path_, line, msg));
   }
   std::vector<std::string> done() {
     if (count_ > out_.size())
-      out_.push_back(text::located(path_, 0, "... and " + std::to_string(count_ - out_.size()) + " more problems"));
+      out_.push_back(located(path_, 0, "... and " + std::to_string(count_ - out_.size()) + " more problems"));
     return out_;
   }
   int last() const { return static_cast<int>(lines_.size()); }

@@ -86,7 +86,7 @@ class Parser {
   }
 
  private:
-  [[noreturn]] void fail(int line, const std::string& msg) const { throw InputError(text::located(path_, line, msg)); }
+  [[noreturn]] void fail(int line, const std::string& msg) const { throw InputError(located(path_, line, msg)); }
   int line_no() const { return static_cast<int>(k_) + 1; }
   int last_line() const { return static_cast<int>(lines_.size()); }
   std::string_view cur() const { return trim(lines_[k_]); }

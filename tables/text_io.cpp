@@ -17,12 +17,6 @@
 
 namespace facetray::text {
 
-std::string located(const std::filesystem::path& file, int line, const std::string& message) {
-  std::string out = file.string();
-  if (line > 0) out += ":" + std::to_string(line);
-  return out + ": " + message;
-}
-
 std::string_view trim(std::string_view s) {
   const auto ws = " \t\r\n\f\v";
   const size_t b = s.find_first_not_of(ws);

@@ -1,5 +1,5 @@
 #pragma once
-// Small text helpers for the CSV and SPAD formats: located errors, strict number parsing, shortest round-trip
+// Small text helpers for the CSV and SPAD formats: strict number parsing, shortest round-trip
 // printing and atomic file writes (temp file in the same folder, then rename).
 #include <filesystem>
 #include <functional>
@@ -10,9 +10,6 @@
 #include <vector>
 
 namespace facetray::text {
-
-// "file:line: message" (line omitted when 0), the one shape of every CSV / SPAD error.
-std::string located(const std::filesystem::path& file, int line, const std::string& message);
 
 std::string_view trim(std::string_view s);
 bool starts_with(std::string_view s, std::string_view prefix);

@@ -1,8 +1,10 @@
 // Interpolation on the (azimuth, elevation) sphere grid: bilinear and Catmull-Rom bicubic (docs/runtime.md).
-// Allocation-free: a query builds a fixed-size stencil of (node, weight) pairs on the stack.
+// Allocation-free: a query builds a fixed-size stencil of (node, weight) pairs on the stack. srp / drag /
+// lit_area read the interleaved node records (tables/grid_lookup.hpp); other channels read their planes.
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "tables/table.hpp"
 
@@ -10,7 +12,7 @@ namespace facetray {
 
 namespace {
 
-constexpr double kRadToDeg = 180.0 / M_PI;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 struct Stencil {
   size_t node[16];
@@ -32,75 +34,224 @@ void catmull_rom(double t, double w[4]) {
   w[3] = 0.5 * (t3 - t2);
 }
 
-// Cell index and fraction of coordinate x (in steps from the first node) on nodes 0..n_nodes-1, clamped.
-void locate(double x, int n_nodes, int& i, double& f) {
-  const int last_cell = std::max(n_nodes - 2, 0);
-  const double c = std::floor(x);
-  i = c < 0.0 ? 0 : (c > last_cell ? last_cell : static_cast<int>(c));
-  f = std::clamp(x - i, 0.0, 1.0);
+void bilinear_stencil(const GridLookup& g, const BilinearCell& c, Stencil& s) {
+  const size_t up = static_cast<size_t>(g.n_az());
+  s.add(c.node, c.w[0]);
+  s.add(c.node + 1, c.w[1]);
+  s.add(c.node + up, c.w[2]);
+  s.add(c.node + up + 1, c.w[3]);
 }
 
-// Bilinear: nodes (i, j), (i+1, j), (i, j+1), (i+1, j+1); the +180 column duplicates -180, so no wrap is needed.
-void bilinear(const Grid& g, double az, double el, Stencil& s) {
-  int i, j;
-  double fx, fy;
-  locate((az + 180.0) / g.az_step_deg, g.n_az(), i, fx);
-  locate((el + 90.0) / g.el_step_deg, g.n_el(), j, fy);
-  const int i1 = std::min(i + 1, g.n_az() - 1), j1 = std::min(j + 1, g.n_el() - 1);
-  s.add(g.index(i, j), (1 - fx) * (1 - fy));
-  s.add(g.index(i1, j), fx * (1 - fy));
-  s.add(g.index(i, j1), (1 - fx) * fy);
-  s.add(g.index(i1, j1), fx * fy);
-}
-
-// Bicubic: Catmull-Rom in elevation over rows j-1..j+2; each row is Catmull-Rom in azimuth, periodic with
-// n_az - 1 distinct columns. A row past a pole is the row reflected through it, read at azimuth + 180 deg
-// (el = -90 - h at az is el = -90 + h at az + 180), so the stencil stays on the sphere.
-void bicubic(const Grid& g, double az, double el, Stencil& s) {
+// Bicubic at grid coordinates (gx, gy): Catmull-Rom in elevation over rows j-1..j+2; each row is Catmull-Rom in
+// azimuth, periodic with n_az - 1 distinct columns. A row past a pole is the row reflected through it, read at
+// azimuth + 180 deg (el = -90 - h at az is el = -90 + h at az + 180), so the stencil stays on the sphere.
+void bicubic_stencil(const GridLookup& g, double gx, double gy, Stencil& s) {
   const int n_el = g.n_el(), period = std::max(g.n_az() - 1, 1);
   int j;
   double fy;
-  locate((el + 90.0) / g.el_step_deg, n_el, j, fy);
+  GridLookup::locate(gy, n_el, j, fy);
   double wy[4];
   catmull_rom(fy, wy);
   for (int r = 0; r < 4; ++r) {
     int row = j - 1 + r;
-    double row_az = az;
+    double x = gx;
     if (row < 0 || row > n_el - 1) {
       row = row < 0 ? -row : 2 * (n_el - 1) - row;
       row = std::clamp(row, 0, n_el - 1);
-      row_az = az < 0.0 ? az + 180.0 : az - 180.0;
+      x = gx < g.half_turn() ? gx + g.half_turn() : gx - g.half_turn();  // az < 0 ? az + 180 : az - 180
     }
-    const double x = (row_az + 180.0) / g.az_step_deg;
-    const double c = std::floor(x);
+    const int c = GridLookup::floor_int(x);  // |x| <= n_az, safe
     const double fx = std::clamp(x - c, 0.0, 1.0);
     double wx[4];
     catmull_rom(fx, wx);
-    const int i0 = static_cast<int>(c);  // |x| <= n_az, safe
     for (int q = 0; q < 4; ++q) {
-      const int col = ((i0 - 1 + q) % period + period) % period;
+      const int col = ((c - 1 + q) % period + period) % period;
       s.add(g.index(col, row), wy[r] * wx[q]);
     }
   }
 }
 
-}  // namespace
+// The stencil of dir in the table's mode; false for a degenerate dir.
+bool stencil(const GridLookup& g, Interpolation mode, const Eigen::Vector3d& dir, Stencil& s) {
+  if (mode == Interpolation::bicubic) {
+    double gx, gy;
+    if (!g.coordinates(dir, gx, gy)) return false;
+    bicubic_stencil(g, gx, gy, s);
+    return true;
+  }
+  BilinearCell c;
+  if (!g.bilinear(dir, c)) return false;
+  bilinear_stencil(g, c, s);
+  return true;
+}
 
-void Table::sample(const Eigen::Vector3d& dir, const size_t* planes, int count, double* out) const {
-  // atan2 is scale-free, so dir needs no normalising; only a zero or non-finite dir has no direction.
-  const double m = dir.cwiseAbs().maxCoeff();
-  if (!(m > 0.0) || !std::isfinite(m)) {
-    for (int c = 0; c < count; ++c) out[c] = std::numeric_limits<double>::quiet_NaN();
+#if FACETRAY_SSE2
+// Record slots S, S + 1 (S even) of one node as doubles. A 16-byte-aligned pair folds into cvtps2pd's operand.
+template <int S>
+FACETRAY_ALWAYS_INLINE __m128d slot_pair(const float* r) {
+  if constexpr (S % 4 == 0) return _mm_cvtps_pd(_mm_load_ps(r + S));
+  else return _mm_cvtps_pd(_mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(r + S))));
+}
+
+// Slots First + 2p, First + 2p + 1 on a cell, summed in the order of the scalar loop below.
+template <int First, int Count, int P>
+FACETRAY_ALWAYS_INLINE void cell_pair(const float* const r[4], const __m128d w[4], double* out) {
+  constexpr int S = First + 2 * P;
+  const __m128d v = (w[0] * slot_pair<S>(r[0]) + w[1] * slot_pair<S>(r[1])) +
+                    (w[2] * slot_pair<S>(r[2]) + w[3] * slot_pair<S>(r[3]));
+  if constexpr (2 * P + 1 < Count) _mm_storeu_pd(out + 2 * P, v);
+  else _mm_store_sd(out + 2 * P, v);  // odd Count: the last pair's second slot is padding or the next group
+}
+
+template <int First, int Count, int... P>
+FACETRAY_ALWAYS_INLINE void cell_pairs(const float* const r[4], const __m128d w[4], double* out,
+                                       std::integer_sequence<int, P...>) {
+  (cell_pair<First, Count, P>(r, w, out), ...);
+}
+#endif
+
+// Record slots [First, First + Count) on a bilinear cell: four records, summed (w0 a + w1 b) + (w2 c + w3 d) in
+// double (a shorter dependency chain than left to right) as sample() sums planes, so the numbers are the same.
+template <int First, int Count>
+FACETRAY_ALWAYS_INLINE void cell_values(const GridLookup& g, const NodeRecord* rec, const BilinearCell& c,
+                                        double* out) {
+  const float* const r[4] = {rec[c.node].v, rec[c.node + 1].v, rec[c.node + g.n_az()].v,
+                             rec[c.node + g.n_az() + 1].v};
+#if FACETRAY_SSE2
+  const __m128d w[4] = {_mm_set1_pd(c.w[0]), _mm_set1_pd(c.w[1]), _mm_set1_pd(c.w[2]), _mm_set1_pd(c.w[3])};
+  cell_pairs<First, Count>(r, w, out, std::make_integer_sequence<int, (Count + 1) / 2>{});
+#else
+  for (int k = First; k < First + Count; ++k)
+    out[k - First] = (c.w[0] * r[0][k] + c.w[1] * r[1][k]) + (c.w[2] * r[2][k] + c.w[3] * r[3][k]);
+#endif
+}
+
+// Record slots [First, First + Count) at dir on the bicubic stencil; NaN for a degenerate dir. Out of line, so
+// the bilinear queries keep a small stack frame.
+template <int First, int Count>
+[[gnu::noinline]] void bicubic_values(const GridLookup& g, const NodeRecord* rec, const Eigen::Vector3d& dir,
+                                      double* out) {
+  Stencil s;
+  if (!stencil(g, Interpolation::bicubic, dir, s)) {
+    std::fill(out, out + Count, kNaN);
     return;
   }
-  const double az = std::atan2(dir.y(), dir.x()) * kRadToDeg;               // [-180, 180]
-  const double el = std::atan2(dir.z(), std::hypot(dir.x(), dir.y())) * kRadToDeg;  // [-90, 90]
+  for (int k = 0; k < Count; ++k) out[k] = 0.0;
+  for (int n = 0; n < s.size; ++n) {
+    const float* r = rec[s.node[n]].v + First;
+    for (int k = 0; k < Count; ++k) out[k] += s.weight[n] * r[k];
+  }
+}
+
+// Record slots [First, First + Count) at dir in either mode; NaN for a degenerate dir.
+template <int First, int Count>
+FACETRAY_ALWAYS_INLINE void record_values(const GridLookup& g, const NodeRecord* rec, Interpolation mode,
+                                          const Eigen::Vector3d& dir, double* out) {
+  if (mode != Interpolation::bilinear) return bicubic_values<First, Count>(g, rec, dir, out);
+  BilinearCell c;
+  if (g.bilinear(dir, c)) [[likely]] cell_values<First, Count>(g, rec, c, out);
+  else std::fill(out, out + Count, kNaN);
+}
+
+FACETRAY_ALWAYS_INLINE void prefetch_cell(const GridLookup& g, const NodeRecord* rec, const BilinearCell& c) {
+#if defined(__GNUC__)
+  __builtin_prefetch(rec + c.node);
+  __builtin_prefetch(rec + c.node + 1);
+  __builtin_prefetch(rec + c.node + g.n_az());
+  __builtin_prefetch(rec + c.node + g.n_az() + 1);
+#else
+  (void)g, (void)rec, (void)c;
+#endif
+}
+
+// n directions of (n,3) row-major dirs; store(k, values) receives Count slots from First for each. Bilinear runs
+// one direction ahead, prefetching its four records while the current one is summed.
+template <int First, int Count, class Store>
+void record_batch(const GridLookup& g, const NodeRecord* rec, Interpolation mode, const double* dirs, size_t n,
+                  Store store) {
+  double v[Count];
+  auto dir = [dirs](size_t k) { return Eigen::Vector3d(dirs[3 * k], dirs[3 * k + 1], dirs[3 * k + 2]); };
+  if (mode != Interpolation::bilinear) {
+    for (size_t k = 0; k < n; ++k) {
+      record_values<First, Count>(g, rec, mode, dir(k), v);
+      store(k, v);
+    }
+    return;
+  }
+  BilinearCell next;
+  bool next_ok = n > 0 && g.bilinear(dir(0), next);
+  for (size_t k = 0; k < n; ++k) {
+    const BilinearCell cell = next;
+    const bool ok = next_ok;
+    if (k + 1 < n && (next_ok = g.bilinear(dir(k + 1), next))) prefetch_cell(g, rec, next);
+    if (ok) cell_values<First, Count>(g, rec, cell, v);
+    else std::fill(v, v + Count, kNaN);
+    store(k, v);
+  }
+}
+
+Wrench wrench_of(const double* v) { return {{v[0], v[1], v[2]}, {v[3], v[4], v[5]}}; }
+
+}  // namespace
+
+Wrench Table::srp(const Eigen::Vector3d& dir) const {
+  double v[6];
+  record_values<NodeRecord::kSrp, 6>(lookup_, records_.data(), interpolation_, dir, v);
+  return wrench_of(v);
+}
+
+Wrench Table::drag(const Eigen::Vector3d& dir) const {
+  double v[6];
+  record_values<NodeRecord::kDrag, 6>(lookup_, records_.data(), interpolation_, dir, v);
+  return wrench_of(v);
+}
+
+double Table::lit_area(const Eigen::Vector3d& dir) const {
+  double v;
+  record_values<NodeRecord::kLitArea, 1>(lookup_, records_.data(), interpolation_, dir, &v);
+  return v;
+}
+
+SrpDrag Table::srp_drag(const Eigen::Vector3d& dir) const {
+  double v[13];
+  record_values<0, 13>(lookup_, records_.data(), interpolation_, dir, v);
+  return {wrench_of(v), wrench_of(v + 6), v[12]};
+}
+
+void Table::wrench_batch(bool drag, const double* dirs, size_t n, double* force, double* torque) const {
+  auto store = [force, torque](size_t k, const double* v) {
+    std::copy(v, v + 3, force + 3 * k);
+    std::copy(v + 3, v + 6, torque + 3 * k);
+  };
+  if (drag) record_batch<NodeRecord::kDrag, 6>(lookup_, records_.data(), interpolation_, dirs, n, store);
+  else record_batch<NodeRecord::kSrp, 6>(lookup_, records_.data(), interpolation_, dirs, n, store);
+}
+
+void Table::srp_drag_batch(const double* dirs, size_t n, double* srp_force, double* srp_torque, double* drag_force,
+                           double* drag_torque, double* lit_area) const {
+  record_batch<0, 13>(lookup_, records_.data(), interpolation_, dirs, n, [&](size_t k, const double* v) {
+    std::copy(v, v + 3, srp_force + 3 * k);
+    std::copy(v + 3, v + 6, srp_torque + 3 * k);
+    std::copy(v + 6, v + 9, drag_force + 3 * k);
+    std::copy(v + 9, v + 12, drag_torque + 3 * k);
+    if (lit_area) lit_area[k] = v[12];
+  });
+}
+
+void Table::sample(const Eigen::Vector3d& dir, const size_t* planes, int count, double* out) const {
   Stencil s;
-  if (interpolation_ == Interpolation::bicubic) bicubic(data_.grid, az, el, s);
-  else bilinear(data_.grid, az, el, s);
+  if (!stencil(lookup_, interpolation_, dir, s)) {
+    std::fill(out, out + count, kNaN);
+    return;
+  }
   const float* v = data_.values.data();
   for (int c = 0; c < count; ++c) {
     const float* p = v + planes[c];
+    if (s.size == 4) {  // bilinear, summed as cell_values sums the records
+      out[c] = (s.weight[0] * p[s.node[0]] + s.weight[1] * p[s.node[1]]) +
+               (s.weight[2] * p[s.node[2]] + s.weight[3] * p[s.node[3]]);
+      continue;
+    }
     double sum = 0.0;
     for (int k = 0; k < s.size; ++k) sum += s.weight[k] * p[s.node[k]];
     out[c] = sum;

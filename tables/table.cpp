@@ -61,35 +61,20 @@ Table::Table(TableData data) : data_(std::move(data)) {
 }
 
 void Table::index_channels() {
-  for (int a = 0; a < 3; ++a) {
-    srp_planes_[a] = plane_offset(data_, channel::srp_force[a]);
-    srp_planes_[3 + a] = plane_offset(data_, channel::srp_torque[a]);
-    drag_planes_[a] = plane_offset(data_, channel::drag_force[a]);
-    drag_planes_[3 + a] = plane_offset(data_, channel::drag_torque[a]);
-  }
-  lit_plane_ = plane_offset(data_, channel::lit_area);
+  // The hot channels in NodeRecord slot order: srp force, srp torque, drag force, drag torque, lit_area.
+  const float* hot[13];
+  int slot = 0;
+  for (const auto* group : {&channel::srp_force, &channel::srp_torque, &channel::drag_force, &channel::drag_torque})
+    for (const auto& name : *group) hot[slot++] = data_.find(name);
+  hot[slot] = data_.find(channel::lit_area);
+  lookup_ = GridLookup(data_.grid);
+  records_.assign(data_.grid.size(), NodeRecord{});
+  for (size_t k = 0; k < records_.size(); ++k)
+    for (int c = 0; c < 13; ++c) records_[k].v[c] = hot[c][k];
   for (int e = 0; e < 4; ++e) {
     error_present_[e] = data_.has(channel::error[e]);
     error_planes_[e] = error_present_[e] ? plane_offset(data_, channel::error[e]) : 0;
   }
-}
-
-Wrench Table::srp(const Eigen::Vector3d& dir) const {
-  double v[6];
-  sample(dir, srp_planes_, 6, v);
-  return {{v[0], v[1], v[2]}, {v[3], v[4], v[5]}};
-}
-
-Wrench Table::drag(const Eigen::Vector3d& dir) const {
-  double v[6];
-  sample(dir, drag_planes_, 6, v);
-  return {{v[0], v[1], v[2]}, {v[3], v[4], v[5]}};
-}
-
-double Table::lit_area(const Eigen::Vector3d& dir) const {
-  double v;
-  sample(dir, &lit_plane_, 1, &v);
-  return v;
 }
 
 double Table::channel(const std::string& name, const Eigen::Vector3d& dir) const {
@@ -114,23 +99,11 @@ Eigen::Vector4d Table::errors(const Eigen::Vector3d& dir) const {
 }
 
 void Table::srp_batch(const double* dirs, size_t n, double* force, double* torque) const {
-  for (size_t k = 0; k < n; ++k) {
-    const Wrench w = srp({dirs[3 * k], dirs[3 * k + 1], dirs[3 * k + 2]});
-    for (int a = 0; a < 3; ++a) {
-      force[3 * k + a] = w.force[a];
-      torque[3 * k + a] = w.torque[a];
-    }
-  }
+  wrench_batch(false, dirs, n, force, torque);
 }
 
 void Table::drag_batch(const double* dirs, size_t n, double* force, double* torque) const {
-  for (size_t k = 0; k < n; ++k) {
-    const Wrench w = drag({dirs[3 * k], dirs[3 * k + 1], dirs[3 * k + 2]});
-    for (int a = 0; a < 3; ++a) {
-      force[3 * k + a] = w.force[a];
-      torque[3 * k + a] = w.torque[a];
-    }
-  }
+  wrench_batch(true, dirs, n, force, torque);
 }
 
 Table Table::about(const Eigen::Vector3d& centre_of_mass) const {

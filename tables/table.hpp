@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "tables/grid_lookup.hpp"
 #include "tables/table_data.hpp"
 #include "tables/wrench.hpp"
 
@@ -17,6 +18,13 @@ namespace facetray {
 // New optical / drag coefficients of one material for Table::recombined.
 struct MaterialCoefficients {
   double specular, diffuse, drag_cd;
+};
+
+// SRP and drag wrenches and the lit area at one direction, as Table::srp_drag returns them.
+struct SrpDrag {
+  Wrench srp;   // per unit P, about Table::reference_point()
+  Wrench drag;  // per unit q, about Table::reference_point()
+  double lit_area = 0.0;
 };
 
 // bilinear: C0, error O(h^2). bicubic: Catmull-Rom (C1), azimuth periodic, rows past a pole reflected (az + 180).
@@ -34,6 +42,9 @@ class Table {
   Wrench srp(const Eigen::Vector3d& dir) const;   // per unit P, about reference_point()
   Wrench drag(const Eigen::Vector3d& dir) const;  // per unit q, about reference_point()
   double lit_area(const Eigen::Vector3d& dir) const;
+  // srp(dir), drag(dir) and lit_area(dir) at once, bit-identical to them, for about the cost of one: the direction
+  // is converted once and each stencil node is one 64-byte read.
+  SrpDrag srp_drag(const Eigen::Vector3d& dir) const;
   // Any stored channel; InputError if the table has no channel of that name.
   double channel(const std::string& name, const Eigen::Vector3d& dir) const;
   // True if error.srp_force, error.srp_torque, error.drag_force, error.drag_torque are all stored.
@@ -44,6 +55,9 @@ class Table {
   // n directions (n,3) row-major in; force and torque (n,3) row-major out. Same results as the single queries.
   void srp_batch(const double* dirs, size_t n, double* force, double* torque) const;
   void drag_batch(const double* dirs, size_t n, double* force, double* torque) const;
+  // srp_drag for n directions, each output (n,3) row-major (lit_area: n values, or nullptr to skip it).
+  void srp_drag_batch(const double* dirs, size_t n, double* srp_force, double* srp_torque, double* drag_force,
+                      double* drag_torque, double* lit_area = nullptr) const;
 
   // The same table with every torque (srp, drag, basis) moved to centre_of_mass:
   // T_c = T_ref + (r_ref - c) x F; error.*_torque grows by |r_ref - c| error.*_force (triangle inequality).
@@ -68,14 +82,15 @@ class Table {
   void index_channels();
   // Interpolates `count` planes (given by plane offsets) at dir into out[0..count).
   void sample(const Eigen::Vector3d& dir, const size_t* planes, int count, double* out) const;
+  // srp_batch (drag = false) and drag_batch.
+  void wrench_batch(bool drag, const double* dirs, size_t n, double* force, double* torque) const;
 
   TableData data_;
-  size_t srp_planes_[6] = {};   // offsets into data_.values: force xyz, torque xyz
-  size_t drag_planes_[6] = {};
-  size_t lit_plane_ = 0;
   size_t error_planes_[4] = {};
   bool error_present_[4] = {};
   Interpolation interpolation_ = Interpolation::bilinear;
+  GridLookup lookup_;                 // grid constants of data_.grid for the hot path
+  std::vector<NodeRecord> records_;   // srp, drag, lit_area of each node, interleaved (copies of data_ planes)
 };
 
 }  // namespace facetray

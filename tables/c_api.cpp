@@ -49,14 +49,19 @@ int wrench_query(const facetray_table* t, const double dir[3], double force[3], 
   return finite_nonzero(dir) ? 0 : fail("direction must be finite and nonzero");
 }
 
-template <class Batch>
-int batch_query(const facetray_table* t, const double* dirs, size_t n, double* force, double* torque, Batch b) {
-  if (!t || (n > 0 && (!dirs || !force || !torque))) return fail("null argument");
-  b(t->table, dirs, n, force, torque);
+// Status of a batch already computed: the first degenerate direction, if any, is the error.
+int batch_status(const double* dirs, size_t n) {
   for (size_t k = 0; k < n; ++k)
     if (!finite_nonzero(dirs + 3 * k))
       return fail("direction " + std::to_string(k) + " must be finite and nonzero");
   return 0;
+}
+
+template <class Batch>
+int batch_query(const facetray_table* t, const double* dirs, size_t n, double* force, double* torque, Batch b) {
+  if (!t || (n > 0 && (!dirs || !force || !torque))) return fail("null argument");
+  b(t->table, dirs, n, force, torque);
+  return batch_status(dirs, n);
 }
 
 }  // namespace
@@ -118,6 +123,25 @@ int facetray_drag_batch(const facetray_table* t, const double* dirs, size_t n, d
                      [](const facetray::Table& tb, const double* d, size_t m, double* f, double* q) {
                        tb.drag_batch(d, m, f, q);
                      });
+}
+
+int facetray_srp_drag(const facetray_table* t, const double dir[3], double srp_force[3], double srp_torque[3],
+                      double drag_force[3], double drag_torque[3]) {
+  if (!t || !dir || !srp_force || !srp_torque || !drag_force || !drag_torque) return fail("null argument");
+  const facetray::SrpDrag r = t->table.srp_drag({dir[0], dir[1], dir[2]});
+  put(r.srp.force, srp_force);
+  put(r.srp.torque, srp_torque);
+  put(r.drag.force, drag_force);
+  put(r.drag.torque, drag_torque);
+  return finite_nonzero(dir) ? 0 : fail("direction must be finite and nonzero");
+}
+
+int facetray_srp_drag_batch(const facetray_table* t, const double* dirs, size_t n, double* srp_force,
+                            double* srp_torque, double* drag_force, double* drag_torque) {
+  if (!t || (n > 0 && (!dirs || !srp_force || !srp_torque || !drag_force || !drag_torque)))
+    return fail("null argument");
+  t->table.srp_drag_batch(dirs, n, srp_force, srp_torque, drag_force, drag_torque);
+  return batch_status(dirs, n);
 }
 
 int facetray_set_center_of_mass(facetray_table* t, const double c[3]) {

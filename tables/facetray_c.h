@@ -30,6 +30,14 @@ int facetray_channel(const facetray_table* table, const char* name, const double
 int facetray_srp_batch(const facetray_table* table, const double* dirs, size_t n, double* force, double* torque);
 int facetray_drag_batch(const facetray_table* table, const double* dirs, size_t n, double* force, double* torque);
 
+/* facetray_srp and facetray_drag at the same dir in one query, for about the cost of one (the direction is
+ * converted and the table read once); the same numbers as the two calls. Nonzero (outputs NaN) as for them. */
+int facetray_srp_drag(const facetray_table* table, const double dir[3], double srp_force[3], double srp_torque[3],
+                      double drag_force[3], double drag_torque[3]);
+/* facetray_srp_drag for n directions; every output (n,3) row-major. Nonzero as facetray_srp_batch. */
+int facetray_srp_drag_batch(const facetray_table* table, const double* dirs, size_t n, double* srp_force,
+                            double* srp_torque, double* drag_force, double* drag_torque);
+
 /* Moves every torque to the point c (m, body frame): T_c = T_ref + (r_ref - c) x F. */
 int facetray_set_center_of_mass(facetray_table* table, const double c[3]);
 /* 0 = bilinear (default), 1 = bicubic (Catmull-Rom). */

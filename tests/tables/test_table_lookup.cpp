@@ -11,7 +11,6 @@
 #include <thread>
 
 #include "tables/analytic_tables.hpp"
-#include "tables/facetray_c.h"
 #include "tables/fast_atan2.hpp"
 #include "tables/table.hpp"
 

@@ -40,8 +40,9 @@ Solver::Solver(const Geometry& geometry, SolverSettings settings)
     throw InputError("[rays] max_depth: expected an integer from 0 to 8");
   if (!settings_.adaptive) settings_.max_depth = 0;
   drag_->env = physics::resolve_drag(geometry.spec.drag, geometry.spec.file.string());
-  drag_->groups = group_exposed_sides(geometry);
+  // The BVH build's temporary arrays peak higher than the groups; build it first so the two peaks never add.
   scene_ = std::make_unique<Scene>(geometry);
+  drag_->groups = group_exposed_sides(geometry);
   const int k = Accumulator::size(settings_.basis, geometry.spec.materials.size());
   if (settings_.pixel > 0.0 && double(ray_pass_bytes(scene_->radius(), settings_.pixel, k)) > settings_.max_pass_bytes)
     throw InputError("[rays] pixel: " + std::to_string(settings_.pixel) + " m on a model of radius " +

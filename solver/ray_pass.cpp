@@ -118,9 +118,9 @@ void add_boundary_error(RayPassResult& r, double area, const double* a, const do
 // ray pass on the same thread.
 struct PixelArrays {
   std::vector<uint64_t> sig;
-  std::vector<double> vals;  // read only where sig != 0, so never cleared
+  std::vector<uint32_t> slot;  // where sig != 0: index of the pixel's values in its tile's list (never cleared)
   std::vector<uint8_t> cast;
-  size_t bytes() const { return sig.capacity() * 8 + vals.capacity() * 8 + cast.capacity(); }
+  size_t bytes() const { return sig.capacity() * 8 + slot.capacity() * 4 + cast.capacity(); }
 };
 
 class PixelPool {
@@ -153,7 +153,7 @@ PixelPool& pool() {
 
 size_t ray_pass_bytes(double radius, double pixel, int k) {
   const double n = std::max(1.0, std::ceil(2.0 * (radius * (1.0 + 1e-6) + 1e-9) / pixel));
-  return size_t(std::min(n * n * (9.0 + 8.0 * k), 1e19));
+  return size_t(std::min(n * n * (13.0 + 8.0 * k), 1e19));  // values of every pixel: the worst case
 }
 
 RayPassResult ray_pass(const RayPassInput& in) {
@@ -167,15 +167,16 @@ RayPassResult ray_pass(const RayPassInput& in) {
   const size_t tiles = size_t(f.tiles_x) * f.tiles_x;
   std::unique_ptr<PixelArrays> arrays = pool().take();
   std::vector<uint64_t>& sig = arrays->sig;
-  std::vector<double>& vals = arrays->vals;
+  std::vector<uint32_t>& slot = arrays->slot;
   std::vector<uint8_t>& cast = arrays->cast;
   sig.assign(size_t(n) * n, 0);
   cast.assign(size_t(n) * n, 0);
-  vals.resize(size_t(n) * n * k);
+  slot.resize(size_t(n) * n);
   const std::vector<double> zeros(k, 0.0);
   const double p = in.pixel;
 
   struct TileOut {
+    std::vector<double> vals;  // k values of each phase-1 pixel with a nonzero signature, in slot order
     std::vector<double> acc;
     RayPassResult err;
     uint64_t rays = 0, overflow = 0;
@@ -192,9 +193,19 @@ RayPassResult ray_pass(const RayPassInput& in) {
       for (int l = 0; l < count; ++l) {
         sig[idx[l]] = s[l];
         cast[idx[l]] = 1;
-        if (s[l] != 0) std::copy_n(v.data() + size_t(l) * k, k, vals.data() + size_t(idx[l]) * k);
+        if (s[l] == 0) continue;  // most rays have nothing shadowed: store values only for the rest
+        slot[idx[l]] = uint32_t(out[t].vals.size() / size_t(k));
+        out[t].vals.insert(out[t].vals.end(), v.data() + size_t(l) * k, v.data() + size_t(l + 1) * k);
       }
     });
+  };
+
+  // A phase-1 pixel's values, from the list of the tile that holds it (zeros when nothing was shadowed).
+  auto pixel_values = [&](size_t id) -> const double* {
+    if (sig[id] == 0) return zeros.data();
+    const size_t i = id % size_t(n), j = id / size_t(n);
+    const size_t t = (j / rays::kTile) * size_t(f.tiles_x) + i / rays::kTile;
+    return out[t].vals.data() + size_t(slot[id]) * k;
   };
 
   // Phase 2: a pixel whose 8 neighbours disagree among themselves is split 2x2, recursively where the sub-cells
@@ -227,11 +238,11 @@ RayPassResult ray_pass(const RayPassInput& in) {
           continue;
         }
         if (sig[id] == 0 && (other < 0 || sig[other] == 0)) continue;  // only exact zeros to add
-        const double* v = values_of(sig[id], vals.data() + id * k, zeros.data());
+        const double* v = pixel_values(id);
         if (sig[id] != 0)
           for (int m = 0; m < k; ++m) o.acc[m] += v[m] * p * p;
         if (other >= 0)
-          add_boundary_error(o.err, p * p, v, values_of(sig[other], vals.data() + size_t(other) * k, zeros.data()));
+          add_boundary_error(o.err, p * p, v, pixel_values(size_t(other)));
       }
     std::vector<uint64_t> s;
     std::vector<double> v;

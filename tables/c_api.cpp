@@ -40,13 +40,21 @@ void put(const Eigen::Vector3d& v, double out[3]) {
   for (int a = 0; a < 3; ++a) out[a] = v[a];
 }
 
-template <class Query>
-int wrench_query(const facetray_table* t, const double dir[3], double force[3], double torque[3], Query q) {
+// One direction through the batch kernel b: it writes straight into force and torque, with no Vector3d or Wrench
+// temporaries whose element-wise stores a wide load could not forward from.
+template <class Batch>
+int wrench_query(const facetray_table* t, const double dir[3], double force[3], double torque[3], Batch b) {
   if (!t || !dir || !force || !torque) return fail("null argument");
-  const facetray::Wrench w = q(t->table, Eigen::Vector3d(dir[0], dir[1], dir[2]));
-  put(w.force, force);
-  put(w.torque, torque);
+  b(t->table, dir, 1, force, torque);
   return finite_nonzero(dir) ? 0 : fail("direction must be finite and nonzero");
+}
+
+void srp_kernel(const facetray::Table& t, const double* dirs, size_t n, double* force, double* torque) {
+  t.srp_batch(dirs, n, force, torque);
+}
+
+void drag_kernel(const facetray::Table& t, const double* dirs, size_t n, double* force, double* torque) {
+  t.drag_batch(dirs, n, force, torque);
 }
 
 // Status of a batch already computed: the first degenerate direction, if any, is the error.
@@ -86,15 +94,11 @@ facetray_table* facetray_open(const char* path) {
 void facetray_close(facetray_table* table) { delete table; }
 
 int facetray_srp(const facetray_table* t, const double dir[3], double force[3], double torque[3]) {
-  return wrench_query(t, dir, force, torque, [](const facetray::Table& tb, const Eigen::Vector3d& d) {
-    return tb.srp(d);
-  });
+  return wrench_query(t, dir, force, torque, srp_kernel);
 }
 
 int facetray_drag(const facetray_table* t, const double dir[3], double force[3], double torque[3]) {
-  return wrench_query(t, dir, force, torque, [](const facetray::Table& tb, const Eigen::Vector3d& d) {
-    return tb.drag(d);
-  });
+  return wrench_query(t, dir, force, torque, drag_kernel);
 }
 
 int facetray_lit_area(const facetray_table* t, const double dir[3], double* area) {
@@ -112,27 +116,17 @@ int facetray_channel(const facetray_table* t, const char* name, const double dir
 }
 
 int facetray_srp_batch(const facetray_table* t, const double* dirs, size_t n, double* force, double* torque) {
-  return batch_query(t, dirs, n, force, torque,
-                     [](const facetray::Table& tb, const double* d, size_t m, double* f, double* q) {
-                       tb.srp_batch(d, m, f, q);
-                     });
+  return batch_query(t, dirs, n, force, torque, srp_kernel);
 }
 
 int facetray_drag_batch(const facetray_table* t, const double* dirs, size_t n, double* force, double* torque) {
-  return batch_query(t, dirs, n, force, torque,
-                     [](const facetray::Table& tb, const double* d, size_t m, double* f, double* q) {
-                       tb.drag_batch(d, m, f, q);
-                     });
+  return batch_query(t, dirs, n, force, torque, drag_kernel);
 }
 
 int facetray_srp_drag(const facetray_table* t, const double dir[3], double srp_force[3], double srp_torque[3],
                       double drag_force[3], double drag_torque[3]) {
   if (!t || !dir || !srp_force || !srp_torque || !drag_force || !drag_torque) return fail("null argument");
-  const facetray::SrpDrag r = t->table.srp_drag({dir[0], dir[1], dir[2]});
-  put(r.srp.force, srp_force);
-  put(r.srp.torque, srp_torque);
-  put(r.drag.force, drag_force);
-  put(r.drag.torque, drag_torque);
+  t->table.srp_drag_batch(dir, 1, srp_force, srp_torque, drag_force, drag_torque);
   return finite_nonzero(dir) ? 0 : fail("direction must be finite and nonzero");
 }
 

@@ -112,7 +112,14 @@ class GridLookup {
   // The components of dir and hypot(x, y); false for a zero or non-finite dir.
   FACETRAY_ALWAYS_INLINE static bool prepare(const Eigen::Vector3d& dir, double& x, double& y, double& z,
                                              double& h) {
+#if FACETRAY_SSE2
+    // One 8-byte load per component: a 16-byte load across two of the caller's stores (a Vector3d just built)
+    // cannot be store-forwarded and stalls until they retire.
     x = dir.x(), y = dir.y(), z = dir.z();
+    __asm__("" : "+x"(x), "+x"(y), "+x"(z));  // no code: keeps GCC from merging the loads of y and z
+#else
+    x = dir.x(), y = dir.y(), z = dir.z();
+#endif
     double hh = x * x + y * y;
     // One predictable test passes every ordinary direction: |dir|^2 is NaN, inf, 0 or out of range for a zero or
     // non-finite dir, or one whose squares would over- or underflow; those go the slow way.

@@ -215,21 +215,33 @@ void BM_TableSrpDragTwoDirections(benchmark::State& state) {
 }
 BENCHMARK(BM_TableSrpDragTwoDirections);
 
-// srp_drag_batch over the 4096 directions (it prefetches one direction ahead); the time is per direction.
+// Batch queries, 4096 directions a call (the kernels prefetch one direction ahead); the time is per direction.
+// Arg 0: srp_drag_batch (0) or srp_batch + drag_batch (1). Arg 1: the direction set (direction_set; 1 streams
+// through the 2^20 directions 4096 at a time).
 void BM_TableSrpDragBatch(benchmark::State& state) {
   const Table& t = table(Interpolation::bilinear);
-  const auto& dirs = random_directions();
+  const bool separate = state.range(0) == 1;
+  const auto& dirs = direction_set(state.range(1));
   std::vector<double> in, sf(3 * kDirs), st(3 * kDirs), df(3 * kDirs), dt(3 * kDirs);
   for (const auto& d : dirs) in.insert(in.end(), {d.x(), d.y(), d.z()});
+  const size_t chunks = dirs.size() / kDirs;
+  size_t c = 0;
   for (auto _ : state) {
-    t.srp_drag_batch(in.data(), kDirs, sf.data(), st.data(), df.data(), dt.data());
+    const double* chunk = in.data() + 3 * kDirs * (c++ % chunks);
+    if (separate) {
+      t.srp_batch(chunk, kDirs, sf.data(), st.data());
+      t.drag_batch(chunk, kDirs, df.data(), dt.data());
+    } else {
+      t.srp_drag_batch(chunk, kDirs, sf.data(), st.data(), df.data(), dt.data());
+    }
     benchmark::ClobberMemory();
   }
   // Seconds per direction (printed as e.g. 33.4n).
   state.counters["per_dir"] =
       benchmark::Counter(double(kDirs), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.SetLabel(std::string(separate ? "srp_batch+drag_batch, " : "srp_drag_batch, ") + kSetNames[state.range(1)]);
 }
-BENCHMARK(BM_TableSrpDragBatch);
+BENCHMARK(BM_TableSrpDragBatch)->ArgsProduct({{0, 1}, {0, 1}});
 
 // Only the direction -> (azimuth, elevation) conversion a query starts with: two atan2 and a hypot, from libm
 // (Arg 0, the old path) or fast_atan2_pair and sqrt (Arg 1, the current path).

@@ -10,8 +10,11 @@
 #include <type_traits>
 
 #if defined(__SSE2__) && defined(__GNUC__)
-#include <emmintrin.h>
+#include <immintrin.h>
 #define FACETRAY_SSE2 1  // x86-64 (SSE2 is baseline there) with GCC or Clang: __m128d has arithmetic operators
+#if defined(__x86_64__) && !defined(__AVX__)
+#define FACETRAY_AVX_DISPATCH 1  // AVX kernels chosen at run time (GridLookup::avx()) when the CPU has AVX
+#endif
 #endif
 
 // Hot-path helpers must inline into each query; GCC otherwise keeps some out of line.

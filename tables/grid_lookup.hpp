@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdlib>
 
 #include "tables/fast_atan2.hpp"
 #include "tables/table_data.hpp"
@@ -33,7 +34,16 @@ class GridLookup {
         n_el_(g.n_el()),
         scale_{kRadToDeg / g.az_step_deg, kRadToDeg / g.el_step_deg},
         offset_{180.0 / g.az_step_deg, 90.0 / g.el_step_deg},
-        last_cell_{double(n_az_ - 2), double(n_el_ - 2)} {}
+        last_cell_{double(n_az_ - 2), double(n_el_ - 2)} {
+#if FACETRAY_AVX_DISPATCH
+    __builtin_cpu_init();
+    avx_ = __builtin_cpu_supports("avx") && !std::getenv("FACETRAY_NO_AVX");
+#endif
+  }
+
+  // Whether queries sum with the AVX kernels: x86-64 CPUs with AVX, unless the environment variable
+  // FACETRAY_NO_AVX was set when the table was made. The numbers are the same to the bit either way.
+  bool avx() const { return avx_; }
 
   int n_az() const { return n_az_; }
   int n_el() const { return n_el_; }
@@ -151,6 +161,7 @@ class GridLookup {
   double scale_[2] = {0, 0};      // per axis: grid coordinate = angle (rad) * scale_ + offset_
   double offset_[2] = {0, 0};
   double last_cell_[2] = {0, 0};  // n_az - 2, n_el - 2
+  bool avx_ = false;
 };
 
 }  // namespace facetray

@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <utility>
 
+#include "tables/cell_sums.hpp"
 #include "tables/table.hpp"
 
 namespace facetray {
@@ -85,47 +85,6 @@ bool stencil(const GridLookup& g, Interpolation mode, const Eigen::Vector3d& dir
   return true;
 }
 
-#if FACETRAY_SSE2
-// Record slots S, S + 1 (S even) of one node as doubles. A 16-byte-aligned pair folds into cvtps2pd's operand.
-template <int S>
-FACETRAY_ALWAYS_INLINE __m128d slot_pair(const float* r) {
-  if constexpr (S % 4 == 0) return _mm_cvtps_pd(_mm_load_ps(r + S));
-  else return _mm_cvtps_pd(_mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(r + S))));
-}
-
-// Slots First + 2p, First + 2p + 1 on a cell, summed in the order of the scalar loop below.
-template <int First, int Count, int P>
-FACETRAY_ALWAYS_INLINE void cell_pair(const float* const r[4], const __m128d w[4], double* out) {
-  constexpr int S = First + 2 * P;
-  const __m128d v = (w[0] * slot_pair<S>(r[0]) + w[1] * slot_pair<S>(r[1])) +
-                    (w[2] * slot_pair<S>(r[2]) + w[3] * slot_pair<S>(r[3]));
-  if constexpr (2 * P + 1 < Count) _mm_storeu_pd(out + 2 * P, v);
-  else _mm_store_sd(out + 2 * P, v);  // odd Count: the last pair's second slot is padding or the next group
-}
-
-template <int First, int Count, int... P>
-FACETRAY_ALWAYS_INLINE void cell_pairs(const float* const r[4], const __m128d w[4], double* out,
-                                       std::integer_sequence<int, P...>) {
-  (cell_pair<First, Count, P>(r, w, out), ...);
-}
-#endif
-
-// Record slots [First, First + Count) on a bilinear cell: four records, summed (w0 a + w1 b) + (w2 c + w3 d) in
-// double (a shorter dependency chain than left to right) as sample() sums planes, so the numbers are the same.
-template <int First, int Count>
-FACETRAY_ALWAYS_INLINE void cell_values(const GridLookup& g, const NodeRecord* rec, const BilinearCell& c,
-                                        double* out) {
-  const float* const r[4] = {rec[c.node].v, rec[c.node + 1].v, rec[c.node + g.n_az()].v,
-                             rec[c.node + g.n_az() + 1].v};
-#if FACETRAY_SSE2
-  const __m128d w[4] = {_mm_set1_pd(c.w[0]), _mm_set1_pd(c.w[1]), _mm_set1_pd(c.w[2]), _mm_set1_pd(c.w[3])};
-  cell_pairs<First, Count>(r, w, out, std::make_integer_sequence<int, (Count + 1) / 2>{});
-#else
-  for (int k = First; k < First + Count; ++k)
-    out[k - First] = (c.w[0] * r[0][k] + c.w[1] * r[1][k]) + (c.w[2] * r[2][k] + c.w[3] * r[3][k]);
-#endif
-}
-
 // Record slots [First, First + Count) at dir on the bicubic stencil; NaN for a degenerate dir. Out of line, so
 // the bilinear queries keep a small stack frame.
 template <int First, int Count>
@@ -143,16 +102,6 @@ template <int First, int Count>
   }
 }
 
-// Record slots [First, First + Count) at dir in either mode; NaN for a degenerate dir.
-template <int First, int Count>
-FACETRAY_ALWAYS_INLINE void record_values(const GridLookup& g, const NodeRecord* rec, Interpolation mode,
-                                          const Eigen::Vector3d& dir, double* out) {
-  if (mode != Interpolation::bilinear) return bicubic_values<First, Count>(g, rec, dir, out);
-  BilinearCell c;
-  if (g.bilinear(dir, c)) [[likely]] cell_values<First, Count>(g, rec, c, out);
-  else std::fill(out, out + Count, kNaN);
-}
-
 FACETRAY_ALWAYS_INLINE void prefetch_cell(const GridLookup& g, const NodeRecord* rec, const BilinearCell& c) {
 #if defined(__GNUC__)
   __builtin_prefetch(rec + c.node);
@@ -164,30 +113,79 @@ FACETRAY_ALWAYS_INLINE void prefetch_cell(const GridLookup& g, const NodeRecord*
 #endif
 }
 
-// n directions of (n,3) row-major dirs; store(k, values) receives Count slots from First for each. Bilinear runs
-// one direction ahead, prefetching its four records while the current one is summed.
-template <int First, int Count, class Store>
-void record_batch(const GridLookup& g, const NodeRecord* rec, Interpolation mode, const double* dirs, size_t n,
-                  Store store) {
-  double v[Count];
+// Bilinear slots [First, First + Count) at dir, summed by Sum (cells::Sse2 or cells::Avx); NaN for a degenerate dir.
+template <class Sum, int First, int Count>
+FACETRAY_ALWAYS_INLINE void bilinear_values(const GridLookup& g, const NodeRecord* rec, const Eigen::Vector3d& dir,
+                                            double* out) {
+  BilinearCell c;
+  if (g.bilinear(dir, c)) [[likely]] Sum::template sum<First, Count>(g, rec, c, out);
+  else std::fill(out, out + Count, kNaN);
+}
+
+// Bilinear batch: store(k, values) receives the Count slots of direction k. Runs one direction ahead, prefetching
+// its four records while the current one is summed.
+template <class Sum, int First, int Count, class Store>
+FACETRAY_ALWAYS_INLINE void bilinear_batch(const GridLookup& g, const NodeRecord* rec, const double* dirs, size_t n,
+                                           Store& store) {
   auto dir = [dirs](size_t k) { return Eigen::Vector3d(dirs[3 * k], dirs[3 * k + 1], dirs[3 * k + 2]); };
-  if (mode != Interpolation::bilinear) {
-    for (size_t k = 0; k < n; ++k) {
-      record_values<First, Count>(g, rec, mode, dir(k), v);
-      store(k, v);
-    }
-    return;
-  }
+  double v[Count];
   BilinearCell next;
   bool next_ok = n > 0 && g.bilinear(dir(0), next);
   for (size_t k = 0; k < n; ++k) {
     const BilinearCell cell = next;
     const bool ok = next_ok;
     if (k + 1 < n && (next_ok = g.bilinear(dir(k + 1), next))) prefetch_cell(g, rec, next);
-    if (ok) cell_values<First, Count>(g, rec, cell, v);
+    if (ok) Sum::template sum<First, Count>(g, rec, cell, v);
     else std::fill(v, v + Count, kNaN);
     store(k, v);
   }
+}
+
+#if FACETRAY_AVX_DISPATCH
+// The AVX entry points: everything they call is inlined into them (flatten), so all of it is compiled for AVX.
+template <int First, int Count>
+[[gnu::target("avx"), gnu::flatten, gnu::noinline]] void bilinear_values_avx(const GridLookup& g,
+                                                                             const NodeRecord* rec,
+                                                                             const Eigen::Vector3d& dir, double* out) {
+  bilinear_values<cells::Avx, First, Count>(g, rec, dir, out);
+}
+
+template <int First, int Count, class Store>
+[[gnu::target("avx"), gnu::flatten, gnu::noinline]] void bilinear_batch_avx(const GridLookup& g,
+                                                                            const NodeRecord* rec, const double* dirs,
+                                                                            size_t n, Store& store) {
+  bilinear_batch<cells::Avx, First, Count>(g, rec, dirs, n, store);
+}
+#endif
+
+// Record slots [First, First + Count) at dir in either mode; NaN for a degenerate dir.
+template <int First, int Count>
+FACETRAY_ALWAYS_INLINE void record_values(const GridLookup& g, const NodeRecord* rec, Interpolation mode,
+                                          const Eigen::Vector3d& dir, double* out) {
+  if (mode != Interpolation::bilinear) return bicubic_values<First, Count>(g, rec, dir, out);
+#if FACETRAY_AVX_DISPATCH
+  if constexpr (Count >= 4)  // lit_area alone: one slot, nothing for four lanes to do
+    if (g.avx()) return bilinear_values_avx<First, Count>(g, rec, dir, out);
+#endif
+  bilinear_values<cells::Sse2, First, Count>(g, rec, dir, out);
+}
+
+// n directions of (n,3) row-major dirs in either mode; store(k, values) receives the Count slots of direction k.
+template <int First, int Count, class Store>
+void record_batch(const GridLookup& g, const NodeRecord* rec, Interpolation mode, const double* dirs, size_t n,
+                  Store store) {
+  if (mode != Interpolation::bilinear) {
+    double v[Count];
+    for (size_t k = 0; k < n; ++k) {
+      bicubic_values<First, Count>(g, rec, {dirs[3 * k], dirs[3 * k + 1], dirs[3 * k + 2]}, v);
+      store(k, v);
+    }
+    return;
+  }
+#if FACETRAY_AVX_DISPATCH
+  if (g.avx()) return bilinear_batch_avx<First, Count>(g, rec, dirs, n, store);
+#endif
+  bilinear_batch<cells::Sse2, First, Count>(g, rec, dirs, n, store);
 }
 
 Wrench wrench_of(const double* v) { return {{v[0], v[1], v[2]}, {v[3], v[4], v[5]}}; }

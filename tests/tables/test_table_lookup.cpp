@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <random>
@@ -196,6 +197,36 @@ TEST(TableLookup, CellEqualsPlainReference) {
       ASSERT_LT(a.node + g.n_az() + 1, (Grid{az_step, el_step}.size()));
       ASSERT_NEAR(a.w[0] + a.w[1] + a.w[2] + a.w[3], 1.0, 1e-15);
     }
+  }
+}
+
+TEST(TableLookup, AvxAndSse2KernelsAgreeToTheBit) {
+  // FACETRAY_NO_AVX makes tables built while it is set sum with the SSE2 (or plain C++) kernels. On a CPU without
+  // AVX both tables use those, and the test compares a kernel with itself.
+  ::setenv("FACETRAY_NO_AVX", "1", 1);
+  EXPECT_FALSE(GridLookup(Grid{2.0, 3.0}).avx());
+  const Table plain(test::smooth_table(2.0, 3.0));
+  ::unsetenv("FACETRAY_NO_AVX");
+  const Table fast(test::smooth_table(2.0, 3.0));
+  auto dirs = random_directions(3000, 41);
+  for (const auto& s : special_directions()) dirs.push_back(s);
+  std::vector<double> in;
+  for (const auto& d : dirs) in.insert(in.end(), {d.x(), d.y(), d.z()});
+  const size_t n = dirs.size();
+  std::vector<double> a(12 * n), b(12 * n);
+  plain.srp_drag_batch(in.data(), n, &a[0], &a[3 * n], &a[6 * n], &a[9 * n]);
+  fast.srp_drag_batch(in.data(), n, &b[0], &b[3 * n], &b[6 * n], &b[9 * n]);
+  ASSERT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)), 0);
+  plain.srp_batch(in.data(), n, &a[0], &a[3 * n]);
+  fast.srp_batch(in.data(), n, &b[0], &b[3 * n]);
+  plain.drag_batch(in.data(), n, &a[6 * n], &a[9 * n]);
+  fast.drag_batch(in.data(), n, &b[6 * n], &b[9 * n]);
+  ASSERT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)), 0);
+  for (const auto& d : dirs) {
+    const std::vector<double> p = all_channels(plain.srp_drag(d)), f = all_channels(fast.srp_drag(d));
+    ASSERT_EQ(std::memcmp(p.data(), f.data(), p.size() * sizeof(double)), 0) << d.transpose();
+    ASSERT_EQ(plain.srp(d).torque, fast.srp(d).torque);
+    ASSERT_EQ(plain.drag(d).force, fast.drag(d).force);
   }
 }
 

@@ -188,6 +188,21 @@ void record_batch(const GridLookup& g, const NodeRecord* rec, Interpolation mode
   bilinear_batch<cells::Sse2, First, Count>(g, rec, dirs, n, store);
 }
 
+// out[0, 3) = v[S, S + 3), loading v by the slot pairs (even first slot) the sums stored it in: a load across two
+// of those stores could not be store-forwarded and would stall the next direction.
+template <int S>
+FACETRAY_ALWAYS_INLINE void put3(const double* v, double* out) {
+  constexpr int pair = S % 2 == 0 ? 0 : 1;  // where the whole pair starts, in out
+#if FACETRAY_SSE2
+  __m128d two = _mm_loadu_pd(v + S + pair), one = _mm_load_sd(v + S + 2 * (1 - pair));
+  __asm__("" : "+x"(two), "+x"(one));  // no code: keeps GCC from re-splitting the loads
+  _mm_storeu_pd(out + pair, two);
+  _mm_store_sd(out + 2 * (1 - pair), one);
+#else
+  std::copy(v + S, v + S + 3, out);
+#endif
+}
+
 Wrench wrench_of(const double* v) { return {{v[0], v[1], v[2]}, {v[3], v[4], v[5]}}; }
 
 }  // namespace
@@ -218,8 +233,8 @@ SrpDrag Table::srp_drag(const Eigen::Vector3d& dir) const {
 
 void Table::wrench_batch(bool drag, const double* dirs, size_t n, double* force, double* torque) const {
   auto store = [force, torque](size_t k, const double* v) {
-    std::copy(v, v + 3, force + 3 * k);
-    std::copy(v + 3, v + 6, torque + 3 * k);
+    put3<0>(v, force + 3 * k);
+    put3<3>(v, torque + 3 * k);
   };
   if (drag) record_batch<NodeRecord::kDrag, 6>(lookup_, records_.data(), interpolation_, dirs, n, store);
   else record_batch<NodeRecord::kSrp, 6>(lookup_, records_.data(), interpolation_, dirs, n, store);
@@ -228,10 +243,10 @@ void Table::wrench_batch(bool drag, const double* dirs, size_t n, double* force,
 void Table::srp_drag_batch(const double* dirs, size_t n, double* srp_force, double* srp_torque, double* drag_force,
                            double* drag_torque, double* lit_area) const {
   record_batch<0, 13>(lookup_, records_.data(), interpolation_, dirs, n, [&](size_t k, const double* v) {
-    std::copy(v, v + 3, srp_force + 3 * k);
-    std::copy(v + 3, v + 6, srp_torque + 3 * k);
-    std::copy(v + 6, v + 9, drag_force + 3 * k);
-    std::copy(v + 9, v + 12, drag_torque + 3 * k);
+    put3<0>(v, srp_force + 3 * k);
+    put3<3>(v, srp_torque + 3 * k);
+    put3<6>(v, drag_force + 3 * k);
+    put3<9>(v, drag_torque + 3 * k);
     if (lit_area) lit_area[k] = v[12];
   });
 }

@@ -1,7 +1,8 @@
-// The query fast path (tables/grid_lookup.hpp, tables/fast_atan2.hpp) against independent evaluations:
+// The query fast path (tables/grid_lookup.hpp, fast_atan2.hpp, cell_sums.hpp) against independent evaluations:
 // fast_atan2 against std::atan2; tables whose channels are bilinear in (az, el) must be reproduced exactly, with
 // the angles from std::atan2 / std::hypot; the pre-record planar algorithm (std::atan2, division, one plane per
-// channel) on a smooth table; srp_drag against the separate queries; the C API's srp_drag.
+// channel) on a smooth table. And its variants against each other: SIMD against plain cell, AVX against SSE2 sums,
+// srp_drag and the batches against the separate queries.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -69,7 +70,9 @@ struct BilinearField {
   double slope() const { return (std::abs(b) + std::abs(e) * 90 + std::abs(c) + std::abs(e) * 180) * kDeg; }
 };
 
-BilinearField field(int k) { return {0.25 * k - 1.0, 0.5 - 0.25 * (k % 3), 0.75 - 0.25 * (k % 4), 0.25 * (k % 2 ? 1 : -1)}; }
+BilinearField field(int k) {
+  return {0.25 * k - 1.0, 0.5 - 0.25 * (k % 3), 0.75 - 0.25 * (k % 4), 0.25 * (k % 2 ? 1 : -1)};
+}
 
 TableData bilinear_table(double az_step, double el_step) {
   TableData t;

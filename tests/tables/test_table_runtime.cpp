@@ -272,7 +272,8 @@ TEST(TableRuntime, QueriesDoNotAllocate) {
   Table t(test::smooth_table(10.0, 10.0));
   const auto dirs = random_directions(200, 4);
   const std::string name = "srp.torque.y";
-  std::vector<double> in, f(3 * dirs.size()), q(3 * dirs.size());
+  std::vector<double> in, f(3 * dirs.size()), q(3 * dirs.size()), f2(3 * dirs.size()), q2(3 * dirs.size()),
+      lit(dirs.size());
   for (const auto& d : dirs) in.insert(in.end(), {d.x(), d.y(), d.z()});
   double sink = 0;
   for (Interpolation mode : {Interpolation::bilinear, Interpolation::bicubic}) {
@@ -281,9 +282,12 @@ TEST(TableRuntime, QueriesDoNotAllocate) {
     for (const auto& d : dirs) {
       sink += t.srp(d).force.x() + t.drag(d).torque.z() + t.lit_area(d) + t.channel(name, d);
       sink += t.errors(d)[0] * 0.0;
+      const SrpDrag both = t.srp_drag(d);
+      sink += both.srp.force.y() + both.drag.torque.x() + both.lit_area;
     }
     t.srp_batch(in.data(), dirs.size(), f.data(), q.data());
     t.drag_batch(in.data(), dirs.size(), f.data(), q.data());
+    t.srp_drag_batch(in.data(), dirs.size(), f.data(), q.data(), f2.data(), q2.data(), lit.data());
     EXPECT_EQ(g_allocations.load(), before);
   }
   EXPECT_TRUE(std::isfinite(sink) || std::isnan(sink));

@@ -1,13 +1,15 @@
 // The C API (tables/facetray_c.h): a thin exception-free shell around facetray::Table.
 #include <cmath>
 #include <exception>
+#include <optional>
 #include <string>
 
 #include "tables/facetray_c.h"
 #include "tables/table.hpp"
 
 struct facetray_table {
-  facetray::Table table;
+  facetray::Table table;                 // what queries read: `loaded` moved to the centre of mass set last
+  std::optional<facetray::Table> loaded;  // the file's table, kept once a centre is set, so moves never compound
 };
 
 namespace {
@@ -141,7 +143,11 @@ int facetray_srp_drag_batch(const facetray_table* t, const double* dirs, size_t 
 int facetray_set_center_of_mass(facetray_table* t, const double c[3]) {
   if (!t || !c) return fail("null argument");
   return guarded([&] {
-    t->table = t->table.about({c[0], c[1], c[2]});
+    // Always from the file's table: moving a moved table would grow the torque error bounds and re-round.
+    if (!t->loaded) t->loaded = t->table;
+    facetray::Table moved = t->loaded->about({c[0], c[1], c[2]});
+    moved.set_interpolation(t->table.interpolation());
+    t->table = std::move(moved);
     return 0;
   });
 }

@@ -7,6 +7,7 @@
 
 #include "tables/analytic_tables.hpp"
 #include "tables/exr_io.hpp"
+#include "tables/facetray_c.h"
 #include "tables/table.hpp"
 
 extern "C" {
@@ -57,6 +58,37 @@ TEST(CApi, SameNumbersAsCppForAllModes) {
         EXPECT_EQ(o[12], t.lit_area(d));
       }
     }
+  std::filesystem::remove(path);
+}
+
+// Setting a centre of mass moves the file's table, not the last moved one: going to a point and back to the
+// reference point gives the file's torques exactly (a moved table is re-rounded to float each time).
+TEST(CApi, CentreOfMassMovesDoNotCompound) {
+  const auto path = cube_file();
+  facetray_table* fresh = facetray_open(path.c_str());
+  facetray_table* moved = facetray_open(path.c_str());
+  ASSERT_TRUE(fresh && moved);
+  double ref[3];
+  ASSERT_EQ(facetray_reference_point(fresh, ref), 0);
+  const double far[3] = {3.7, -2.9, 11.3};
+  for (int k = 0; k < 5; ++k) {
+    ASSERT_EQ(facetray_set_center_of_mass(moved, far), 0);
+    ASSERT_EQ(facetray_set_center_of_mass(moved, ref), 0);
+  }
+  std::mt19937 rng(5);
+  std::normal_distribution<double> g;
+  for (int k = 0; k < 50; ++k) {
+    const double d[3] = {g(rng), g(rng), g(rng)};
+    double f0[3], t0[3], f1[3], t1[3];
+    ASSERT_EQ(facetray_srp(fresh, d, f0, t0), 0);
+    ASSERT_EQ(facetray_srp(moved, d, f1, t1), 0);
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_EQ(f1[a], f0[a]);
+      EXPECT_EQ(t1[a], t0[a]);
+    }
+  }
+  facetray_close(fresh);
+  facetray_close(moved);
   std::filesystem::remove(path);
 }
 

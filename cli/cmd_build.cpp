@@ -1,7 +1,6 @@
 // `facetray build MODEL --step DEG --out FILE.exr [--threads N] [--resume] [--basis]`: the attitude table
 // (docs/building-tables.md). Ctrl-C / SIGTERM stop cleanly with a checkpoint and exit status 130.
 #include <atomic>
-#include <charconv>
 #include <csignal>
 #include <iostream>
 #include <sstream>
@@ -14,6 +13,7 @@
 #include "solver/progress.hpp"
 #include "solver/table_builder.hpp"
 #include "tables/input_error.hpp"
+#include "tables/text_io.hpp"
 
 namespace facetray::cli {
 namespace {
@@ -59,19 +59,12 @@ class StopSignals {
   struct sigaction old_int_ {}, old_term_ {};
 };
 
-// Shortest text that reads back as the same double (0.03, not 0.029999999999999999).
-std::string number(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
 // The command line that continues this build (options that change the result, then --resume).
 std::string resume_command(const BuildOptions& o) {
   std::string c = "facetray build " + o.model;
-  if (o.step > 0.0) c += " --step " + number(o.step);
-  if (o.az_step > 0.0) c += " --az-step " + number(o.az_step);
-  if (o.el_step > 0.0) c += " --el-step " + number(o.el_step);
+  if (o.step > 0.0) c += " --step " + text::shortest(o.step);
+  if (o.az_step > 0.0) c += " --az-step " + text::shortest(o.az_step);
+  if (o.el_step > 0.0) c += " --el-step " + text::shortest(o.el_step);
   c += " --out " + o.out;
   if (o.basis) c += " --basis";
   return c + ray_options_text(o.rays) + " --resume";
@@ -92,11 +85,11 @@ Grid grid_from(const BuildOptions& o) {
     return t.valid() && step >= kMinGridStepDeg;
   };
   if (!divides(360.0, g.az_step_deg))
-    throw InputError(std::string("build: ") + az_flag + " " + number(g.az_step_deg) +
-                     ": the azimuth step must divide 360 deg and be at least " + number(kMinGridStepDeg) + " deg");
+    throw InputError(std::string("build: ") + az_flag + " " + text::shortest(g.az_step_deg) +
+                     ": the azimuth step must divide 360 deg and be at least " + text::shortest(kMinGridStepDeg) + " deg");
   if (!divides(180.0, g.el_step_deg))
-    throw InputError(std::string("build: ") + el_flag + " " + number(g.el_step_deg) +
-                     ": the elevation step must divide 180 deg and be at least " + number(kMinGridStepDeg) + " deg");
+    throw InputError(std::string("build: ") + el_flag + " " + text::shortest(g.el_step_deg) +
+                     ": the elevation step must divide 180 deg and be at least " + text::shortest(kMinGridStepDeg) + " deg");
   return g;
 }
 

@@ -70,7 +70,7 @@ void run_info(const std::string& path, bool json) {
     std::cout << out.dump(2) << "\n";
     return;
   }
-  std::cout << "table      " << path << " (" << (exr ? "OpenEXR, format version 1" : "CSV")
+  std::cout << "table      " << path << " (" << (exr ? "OpenEXR, format version " + std::to_string(kTableFormatVersion) : std::string("CSV"))
             << (d.written_by.empty() ? "" : ", written by facetray " + d.written_by) << ")\n"
             << "grid       az step " << d.grid.az_step_deg << " deg x el step " << d.grid.el_step_deg << " deg: "
             << d.grid.n_az() << " azimuths x " << d.grid.n_el() << " elevations = " << d.grid.size()

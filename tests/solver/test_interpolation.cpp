@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -88,9 +89,14 @@ Errors interpolation_errors(const Geometry& geo, const Solver& solver, double st
     ts = std::max(ts, r.srp.torque.norm());
     td = std::max(td, r.drag.torque.norm());
   }
+  // Channel positions by name (table_channels' order is the builder's business; these are required channels).
+  auto at = [&](const std::string& name) {
+    return size_t(std::find(channels.begin(), channels.end(), name) - channels.begin());
+  };
+  const size_t sf = at(channel::srp_force[0]), df = at(channel::drag_force[0]);
   for (const auto& v : solved) {
-    fs = std::max(fs, Vector3d(v[0], v[1], v[2]).norm());
-    fd = std::max(fd, Vector3d(v[6], v[7], v[8]).norm());
+    fs = std::max(fs, Vector3d(v[sf], v[sf + 1], v[sf + 2]).norm());
+    fd = std::max(fd, Vector3d(v[df], v[df + 1], v[df + 2]).norm());
   }
   Errors e;
   for (size_t k = 0; k < dirs.size(); ++k) {

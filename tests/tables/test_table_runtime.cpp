@@ -281,7 +281,7 @@ TEST(TableRuntime, QueriesDoNotAllocate) {
     const long before = g_allocations.load();
     for (const auto& d : dirs) {
       sink += t.srp(d).force.x() + t.drag(d).torque.z() + t.lit_area(d) + t.channel(name, d);
-      sink += t.errors(d)[0] * 0.0;
+      sink += t.errors(d).array().isNaN().count();  // no error channels: NaN by contract
       const SrpDrag both = t.srp_drag(d);
       sink += both.srp.force.y() + both.drag.torque.x() + both.lit_area;
     }
@@ -290,7 +290,8 @@ TEST(TableRuntime, QueriesDoNotAllocate) {
     t.srp_drag_batch(in.data(), dirs.size(), f.data(), q.data(), f2.data(), q2.data(), lit.data());
     EXPECT_EQ(g_allocations.load(), before);
   }
-  EXPECT_TRUE(std::isfinite(sink) || std::isnan(sink));
+  // The smooth table is finite everywhere, so the queries' results are too (and the sum keeps them alive).
+  EXPECT_TRUE(std::isfinite(sink));
 }
 
 TEST(TableRuntime, ConcurrentQueriesMatchSerial) {

@@ -153,7 +153,7 @@ PixelPool& pool() {
 
 size_t ray_pass_bytes(double radius, double pixel, int k) {
   const double n = std::max(1.0, std::ceil(2.0 * (radius * (1.0 + 1e-6) + 1e-9) / pixel));
-  return size_t(std::min(n * n * (13.0 + 8.0 * k), 1e19));  // values of every pixel: the worst case
+  return size_t(std::min(n * n * ray_pass_bytes_per_pixel(k), 1e19));  // values of every pixel: the worst case
 }
 
 RayPassResult ray_pass(const RayPassInput& in) {

@@ -39,4 +39,7 @@ RayPassResult ray_pass(const RayPassInput& in);
 // can keep a pixel search inside a memory budget.
 size_t ray_pass_bytes(double radius, double pixel, int k);
 
+// Worst-case bytes per pixel behind ray_pass_bytes: sig 8 + slot 4 + cast 1, plus k doubles of values.
+constexpr double ray_pass_bytes_per_pixel(int k) { return 13.0 + 8.0 * k; }
+
 }  // namespace facetray

@@ -55,8 +55,8 @@ Solver::Solver(const Geometry& geometry, SolverSettings settings)
 Solver::~Solver() = default;
 
 double Solver::finest_pixel(double R, int k) const {
-  // n^2 (9 + 8k) bytes <= budget, with n = 2R / pixel (ray_pass_bytes); a little margin for the ceil.
-  const double n = std::sqrt(settings_.max_pass_bytes / (9.0 + 8.0 * k));
+  // n^2 bytes-per-pixel <= budget, with n = 2R / pixel (ray_pass_bytes); a little margin for the ceil.
+  const double n = std::sqrt(settings_.max_pass_bytes / ray_pass_bytes_per_pixel(k));
   return 2.0 * (R * (1.0 + 1e-6) + 1e-9) / std::max(1.0, n - 1.0);
 }
 
@@ -97,8 +97,9 @@ DirectionResult Solver::solve(const Eigen::Vector3d& dir_in) const {
     std::vector<double> total(k);
     for (int m = 0; m < k; ++m) total[m] = exact[m] - pass.correction[m];
     const double fs = force(Accumulator::kSrpF, total).norm(), fd = force(Accumulator::kDragF, total).norm();
-    const double ratio = std::max(3.0 * std::sqrt(pass.var_srp_force) / (settings_.tolerance * fs),
-                                  3.0 * std::sqrt(pass.var_drag_force) / (settings_.tolerance * fd));
+    // A zero force has no relative error to meet (0/0 would be NaN and end the search unchecked).
+    auto over = [&](double var, double f) { return f > 0.0 ? 3.0 * std::sqrt(var) / (settings_.tolerance * f) : 0.0; };
+    const double ratio = std::max(over(pass.var_srp_force, fs), over(pass.var_drag_force, fd));
     if (!(ratio > 1.0)) break;
     // The shadow error falls about as pixel^1.5 (docs/solver.md): jump near the pixel that meets the target,
     // but never below R/4096 nor below what the memory budget allows; stop once there.

@@ -19,7 +19,7 @@ struct MaterialBasis {
 };
 
 struct SolverSettings {
-  double pixel = 0.0;       // m; 0 = chosen from tolerance, else the default of radius/256
+  double pixel = 0.0;       // m; 0 = the default: R/128, or R/32 as the start of a tolerance search
   double tolerance = 0.0;   // target relative error of |F|; 0 = pixel size alone decides
   int max_depth = 2;        // adaptive levels: a pixel on an edge is split 2x2 up to this many times
   bool adaptive = true;

@@ -81,7 +81,7 @@ Errors interpolation_errors(const Geometry& geo, const Solver& solver, double st
 
   std::vector<DirectionResult> direct(dirs.size());
   tbb::parallel_for(size_t(0), dirs.size(), [&](size_t k) { direct[k] = solver.solve(dirs[k]); });
-  // max|F| and max|T| over the sphere, taken from every solved direction (nodes and random ones alike).
+  // max|F| and max|T| over the sphere, taken from every solved direction (random ones here, nodes below).
   double fs = 0, fd = 0, ts = 0, td = 0;
   for (const auto& r : direct) {
     fs = std::max(fs, r.srp.force.norm());
@@ -94,9 +94,12 @@ Errors interpolation_errors(const Geometry& geo, const Solver& solver, double st
     return size_t(std::find(channels.begin(), channels.end(), name) - channels.begin());
   };
   const size_t sf = at(channel::srp_force[0]), df = at(channel::drag_force[0]);
+  const size_t st = at(channel::srp_torque[0]), dt = at(channel::drag_torque[0]);
   for (const auto& v : solved) {
     fs = std::max(fs, Vector3d(v[sf], v[sf + 1], v[sf + 2]).norm());
     fd = std::max(fd, Vector3d(v[df], v[df + 1], v[df + 2]).norm());
+    ts = std::max(ts, Vector3d(v[st], v[st + 1], v[st + 2]).norm());
+    td = std::max(td, Vector3d(v[dt], v[dt + 1], v[dt + 2]).norm());
   }
   Errors e;
   for (size_t k = 0; k < dirs.size(); ++k) {

@@ -13,7 +13,6 @@
 #include <ImfVecAttribute.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cinttypes>
 #include <cstdio>
 #include <cstring>
@@ -21,10 +20,10 @@
 #include <limits>
 #include <sstream>
 
-#include <unistd.h>
 
 #include "facetray/version.hpp"
 #include "tables/input_error.hpp"
+#include "tables/text_io.hpp"
 
 namespace facetray {
 
@@ -300,26 +299,9 @@ void write_exr(const TableData& t, const fs::path& path) {
     throw InputError(path.string() + ": cannot encode OpenEXR table: " + e.what());
   }
 
-  // Unique temp name in the destination folder, so the final rename is atomic on the same file system.
-  static std::atomic<unsigned> counter{0};
-  fs::path tmp = path;
-  tmp += ".tmp-" + std::to_string(static_cast<unsigned long>(::getpid())) + "-" + std::to_string(counter++);
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    f.write(stream.bytes().data(), static_cast<std::streamsize>(stream.bytes().size()));
-    f.close();
-    if (!f) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw InputError(path.string() + ": cannot write table file");
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw InputError(path.string() + ": cannot write table file (rename failed)");
-  }
+  text::write_atomically(path, [&](std::ostream& out) {
+    out.write(stream.bytes().data(), static_cast<std::streamsize>(stream.bytes().size()));
+  });
 }
 
 TableData read_exr(const fs::path& path) {

@@ -20,13 +20,12 @@ RawResult tile(RTCScene scene, const rays::Frame& f, bool jitter, RawMode mode, 
   RawResult out;
   alignas(64) int valid[16];
   alignas(64) RTCRayHit16 rh;
-  std::array<rays::RayHits, 16> hits;
+  thread_local std::array<rays::RayHits, 16> hits;  // as the solver: hit lists keep their capacity
   rays::for_each_packet(f, t, [&](const rays::Cell* cells, const int*, int count) {
     for (int l = 0; l < 16; ++l) {
       valid[l] = l < count ? -1 : 0;
       rays::set_ray(rh, l, l < count ? rays::cell_origin(f, cells[l], jitter) : f.origin0, f.dir, float(f.tfar));
-      hits[l].n = 0;
-      hits[l].overflow = false;
+      hits[l].h.clear();
     }
     rays::CollectContext cc;
     rtcInitIntersectContext(&cc.ctx);
@@ -36,7 +35,7 @@ RawResult tile(RTCScene scene, const rays::Frame& f, bool jitter, RawMode mode, 
     rtcIntersect16(valid, scene, &cc.ctx, &rh);
     out.rays += count;
     for (int l = 0; l < count; ++l)
-      out.hits += mode == RawMode::all_hits ? uint64_t(hits[l].n) : uint64_t(rh.hit.geomID[l] != RTC_INVALID_GEOMETRY_ID);
+      out.hits += mode == RawMode::all_hits ? uint64_t(hits[l].h.size()) : uint64_t(rh.hit.geomID[l] != RTC_INVALID_GEOMETRY_ID);
   });
   return out;
 }

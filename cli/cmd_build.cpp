@@ -135,6 +135,10 @@ void run(const BuildOptions& o) {
               << r.checkpoint.string() << "\nbuild: to continue, run: " << resume_command(o) << "\n";
     throw CLI::RuntimeError(130);  // main() returns 130 quietly, after every destructor has run
   }
+  if (r.tolerance_not_met > 0)
+    std::cerr << "facetray: warning: " << r.tolerance_not_met << " of the " << r.solved
+              << " directions solved did not meet the tolerance at the finest pixel allowed; their `error` "
+                 "channel holds the estimate reached\n";
   if (!o.quiet)
     std::cerr << "build: wrote " << o.out << " (" << grid.n_az() << " x " << grid.n_el() << " directions, "
               << r.solved << " solved in this run) in " << format_duration(r.seconds) << "\n";

@@ -27,6 +27,8 @@ nlohmann::json result_json(const DirectionResult& r) {
           {"drag", wrench_json(r.drag)},
           {"lit_area", r.lit_area},
           {"rays", r.rays},
+          {"deepest_stack", r.deepest_stack},
+          {"tolerance_met", r.tolerance_met},
           {"error",
            {{"srp_force", r.err_srp_force},
             {"srp_torque", r.err_srp_torque},
@@ -45,7 +47,8 @@ void print_text(const DirectionResult& r) {
             << "   (error " << std::setprecision(3) << r.err_srp_force << " m^2)\n"
             << "  drag  force/q  " << v(r.drag.force) << " m^2   torque/q " << v(r.drag.torque) << " m^3"
             << "   (error " << std::setprecision(3) << r.err_drag_force << " m^2)\n"
-            << "  lit area " << std::setprecision(6) << r.lit_area << " m^2, " << r.rays << " rays\n";
+            << "  lit area " << std::setprecision(6) << r.lit_area << " m^2, " << r.rays << " rays, up to "
+            << r.deepest_stack << " surfaces along one ray\n";
 }
 
 void run(const SolveOptions& o) {
@@ -57,6 +60,9 @@ void run(const SolveOptions& o) {
   nlohmann::json results = nlohmann::json::array();
   for (const auto& d : directions) {
     const DirectionResult r = solver.solve(d);
+    if (!r.tolerance_met)
+      std::cerr << "facetray: warning: the tolerance is not met at the finest pixel allowed (R/4096 or the memory "
+                   "budget); the error reported is the estimate reached\n";
     if (o.json) {
       results.push_back(result_json(r));
     } else {

@@ -145,7 +145,10 @@ py::dict solve(const std::filesystem::path& model, const Dirs& dirs, std::option
   }
   py::array_t<double> sf = vectors(v), st = vectors(v), df = vectors(v), dt = vectors(v), errors = vectors(v, 4);
   py::array_t<double> lit = scalars(v);
-  py::array_t<uint64_t> rays(v.single ? std::vector<py::ssize_t>{} : std::vector<py::ssize_t>{py::ssize_t(v.n)});
+  const std::vector<py::ssize_t> shape = v.single ? std::vector<py::ssize_t>{} : std::vector<py::ssize_t>{py::ssize_t(v.n)};
+  py::array_t<uint64_t> rays(shape);
+  py::array_t<uint32_t> deepest(shape);
+  py::array_t<bool> met(shape);
   double *psf = sf.mutable_data(), *pst = st.mutable_data(), *pdf = df.mutable_data(), *pdt = dt.mutable_data();
   double *pe = errors.mutable_data(), *pl = lit.mutable_data();
   uint64_t* pr = rays.mutable_data();
@@ -159,6 +162,8 @@ py::dict solve(const std::filesystem::path& model, const Dirs& dirs, std::option
     }
     pl[k] = r.lit_area;
     pr[k] = r.rays;
+    deepest.mutable_data()[k] = r.deepest_stack;
+    met.mutable_data()[k] = r.tolerance_met;
     pe[4 * k] = r.err_srp_force;
     pe[4 * k + 1] = r.err_srp_torque;
     pe[4 * k + 2] = r.err_drag_force;
@@ -172,6 +177,8 @@ py::dict solve(const std::filesystem::path& model, const Dirs& dirs, std::option
   out["lit_area"] = lit;
   out["rays"] = rays;
   out["errors"] = errors;
+  out["deepest_stack"] = deepest;
+  out["tolerance_met"] = met;
   return out;
 }
 

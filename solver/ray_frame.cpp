@@ -11,17 +11,11 @@ void collect_hits(const RTCFilterFunctionNArguments* args) {
   auto* cc = reinterpret_cast<CollectContext*>(args->context);
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] != -1) continue;
-    RayHits& r = cc->hits[RTCRayN_id(args->ray, args->N, i)];
-    const HitRecord rec{RTCRayN_tfar(args->ray, args->N, i), RTCHitN_primID(args->hit, args->N, i)};
-    if (r.n < kMaxHits) {
-      r.h[r.n++] = rec;
-    } else {
-      // Keep the nearest kMaxHits: the first hit decides what is lit, so never lose it.
-      r.overflow = true;
-      auto far = std::max_element(r.h.begin(), r.h.end(), [](auto& a, auto& b) { return a.t < b.t; });
-      if (rec.t < far->t) *far = rec;
-    }
-    args->valid[i] = 0;
+    const float u = RTCHitN_u(args->hit, args->N, i), v = RTCHitN_v(args->hit, args->N, i);
+    const bool edge = std::min({u, v, 1.0f - u - v}) < kEdgeBarycentric;
+    cc->hits[RTCRayN_id(args->ray, args->N, i)].h.push_back(
+        {RTCRayN_tfar(args->ray, args->N, i), RTCHitN_primID(args->hit, args->N, i), edge});
+    args->valid[i] = 0;  // rejected: traversal goes on to the far end of the ray
   }
 }
 
@@ -49,7 +43,8 @@ Frame make_frame(const Scene& scene, const Eigen::Vector3d& dir, double pixel, u
   f.n = std::max(1, int(std::ceil(2.0 * f.radius / pixel)));
   f.tiles_x = (f.n + kTile - 1) / kTile;
   f.half = 0.5 * f.n * pixel;
-  f.dedupe_t = 1e-6 * f.radius;
+  // Float t has ~2.4e-7 R of round-off at the launch distance (2R..4R): distinct faces in one plane land within this.
+  f.layer_t = 1e-6 * f.radius;
   uint64_t dbits[3];
   for (int i = 0; i < 3; ++i) std::memcpy(&dbits[i], &f.dir[i], sizeof(double));
   f.seed = mix(seed ^ mix(dbits[0] ^ mix(dbits[1] ^ mix(dbits[2]))));

@@ -7,23 +7,29 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <vector>
 
 #include "geometry/scene.hpp"
 
 namespace facetray::rays {
 
-constexpr int kMaxHits = 16;  // hits kept per ray; spacecraft rarely cross more than a few surfaces
 constexpr int kTile = 16;     // pixels per tile side: the unit of parallel work and of the fixed reduction order
+
+// A hit this close to a triangle edge (smallest barycentric coordinate) is on the edge: the neighbour across it
+// may report the same crossing. Far above float round-off of Embree's u, v (~1e-7), far below any real interior.
+constexpr float kEdgeBarycentric = 2e-6f;
 
 struct HitRecord {
   float t;
   uint32_t prim;
+  bool edge;  // within kEdgeBarycentric of an edge of its triangle
 };
 
+// Every hit along one ray, however deep the stack: a ray through a CAD assembly crosses 40 and more surfaces (MLI
+// layers, internal parts, doubled shells), and a dropped hit is shadowed area counted as lit. The vector keeps
+// its capacity between packets, so deep stacks allocate once per thread, not once per ray.
 struct RayHits {
-  std::array<HitRecord, kMaxHits> h;
-  int n = 0;
-  bool overflow = false;
+  std::vector<HitRecord> h;
 };
 
 // Embree hands the filter our context back: the first member must be the RTCIntersectContext.
@@ -43,7 +49,8 @@ void launch_basis(const Eigen::Vector3d& dir, Eigen::Vector3d& u, Eigen::Vector3
 
 struct Frame {
   Eigen::Vector3d dir, u, w, origin0;  // origin0: centre of the launch disc, 2R sunward of the scene centre
-  double tfar = 0.0, half = 0.0, pixel = 0.0, radius = 0.0, dedupe_t = 0.0;
+  double tfar = 0.0, half = 0.0, pixel = 0.0, radius = 0.0;
+  double layer_t = 0.0;  // hits closer than this along a ray lie on one surface layer (coincident faces)
   int n = 0;          // pixels per side of the launch square
   int tiles_x = 0;    // tiles per side
   uint64_t seed = 0;  // per-direction jitter seed

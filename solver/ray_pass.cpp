@@ -35,8 +35,17 @@ uint32_t normal_bucket(const Eigen::Vector3d& n) {
   return uint32_t(face * 64 + qa * 8 + qb);
 }
 
-// One ray's shadow signature and integrand (per unit projected area) from its sorted hit list. Signature 0
-// means no exposed side lies behind the first surface: the ray's values are all zero and are not written.
+// One ray's shadow signature and integrand (per unit projected area) from its hit list. Signature 0 means no
+// exposed side lies behind the lit surface: the ray's values are all zero and are not written.
+//
+// The rules (docs/solver.md, "Stacks, coincident faces and edges"), for hits sorted by distance:
+// - Hits within Frame::layer_t of the first hit of their layer lie on one surface layer: coincident faces.
+// - In a layer, hits on a triangle edge of one component and one side are one crossing of that surface (the
+//   neighbour across the edge reports it too); every other hit is a distinct face.
+// - The first layer stops the ray, whichever side it shows. Of its faces, the exposed side facing dir of the
+//   lowest triangle index takes the light: the model's order decides between coincident faces, never float
+//   noise in t. Every other exposed side facing dir that the ray crosses is in shadow and is subtracted.
+// - A side seen edge-on (n . dir = 0) has no projected area: it blocks but has nothing to subtract.
 struct Evaluator {
   const Geometry& g;
   const physics::DragEnvironment& env;
@@ -45,45 +54,66 @@ struct Evaluator {
   int k;
 
   uint64_t operator()(RayHits& r, const Eigen::Vector3d& origin, double* vals) const {
-    if (r.n < 2) return 0;
-    std::sort(r.h.begin(), r.h.begin() + r.n, [](auto& a, auto& b) { return a.t < b.t || (a.t == b.t && a.prim < b.prim); });
+    auto& h = r.h;
+    if (h.size() < 2) return 0;
+    std::sort(h.begin(), h.end(), [](auto& a, auto& b) { return a.t < b.t || (a.t == b.t && a.prim < b.prim); });
     uint64_t sig = 0;
-    float last_t = -1e30f;
-    for (int i = 0; i < r.n; ++i) {
-      // A ray through a shared edge reports both triangles at one distance: count that surface once.
-      if (i > 0 && double(r.h[i].t) - double(last_t) < f.dedupe_t) continue;
-      last_t = r.h[i].t;
-      if (i == 0) continue;  // the first surface is lit: the exact sum already has it right
-      const uint32_t prim = r.h[i].prim;
-      const Eigen::Vector3d& nw = g.normal[prim];
-      const double c = nw.dot(f.dir);
-      const bool front = c > 0.0;  // the ray (travelling along -dir) hits the side whose normal faces dir
-      const bool exposed = front ? front_exposed(g, prim) : back_exposed(g, prim);
-      if (!exposed) continue;  // unexposed sides never feel anything
-      if (sig == 0) std::fill(vals, vals + k, 0.0);
-      const Eigen::Vector3d n = front ? nw : Eigen::Vector3d(-nw);
-      const uint16_t mat = front ? g.front_material[prim] : g.back_material[prim];
-      const double cs = std::max(std::abs(c), 1e-6);  // grazing: cap 1/c so one ray cannot blow up the sum
-      const Eigen::Vector3d arm = origin - double(r.h[i].t) * f.dir - g.spec.reference_point;
-      add_side(vals, basis, f.dir, n, cs, 1.0 / cs, arm, g.spec.materials[mat], mat, env, 1.0);
-      // |1 keeps a shadowed ray's signature nonzero, so 0 always means "nothing behind the first surface".
-      sig = mix(sig ^ (uint64_t(g.component[prim]) << 40) ^ (uint64_t(mat) << 24) ^ normal_bucket(n)) | 1;
+    bool lit_taken = false;
+    for (size_t begin = 0; begin < h.size();) {
+      size_t end = begin + 1;
+      while (end < h.size() && double(h[end].t) - double(h[begin].t) < f.layer_t) ++end;
+      // Model order inside a layer: which face takes the light, and which edge hit stands for its surface.
+      if (end - begin > 1)
+        std::sort(h.begin() + begin, h.begin() + end, [](auto& a, auto& b) { return a.prim < b.prim; });
+      for (size_t i = begin; i < end; ++i) {
+        const uint32_t prim = h[i].prim;
+        const Eigen::Vector3d& nw = g.normal[prim];
+        const double c = nw.dot(f.dir);
+        const bool front = c > 0.0;  // the ray (travelling along -dir) hits the side whose normal faces dir
+        if (h[i].edge && merged_with_earlier(h, begin, i, front)) continue;
+        if (c == 0.0 || !(front ? front_exposed(g, prim) : back_exposed(g, prim))) continue;
+        if (begin == 0 && !lit_taken) {
+          lit_taken = true;  // the exact sum already has the lit face right
+          continue;
+        }
+        if (sig == 0) std::fill(vals, vals + k, 0.0);
+        const Eigen::Vector3d n = front ? nw : Eigen::Vector3d(-nw);
+        const uint16_t mat = front ? g.front_material[prim] : g.back_material[prim];
+        const double cs = std::max(std::abs(c), 1e-6);  // grazing: cap 1/c so one ray cannot blow up the sum
+        const Eigen::Vector3d arm = origin - double(h[i].t) * f.dir - g.spec.reference_point;
+        add_side(vals, basis, f.dir, n, cs, 1.0 / cs, arm, g.spec.materials[mat], mat, env, 1.0);
+        // |1 keeps a shadowed ray's signature nonzero, so 0 always means "nothing behind the lit surface".
+        sig = mix(sig ^ (uint64_t(g.component[prim]) << 40) ^ (uint64_t(mat) << 24) ^ normal_bucket(n)) | 1;
+      }
+      begin = end;
     }
     return sig;
+  }
+
+  // An edge hit whose layer already holds an edge hit of the same component and side: the same crossing.
+  bool merged_with_earlier(const std::vector<rays::HitRecord>& h, size_t begin, size_t i, bool front) const {
+    for (size_t j = begin; j < i; ++j)
+      if (h[j].edge && g.component[h[j].prim] == g.component[h[i].prim] &&
+          (g.normal[h[j].prim].dot(f.dir) > 0.0) == front)
+        return true;
+    return false;
   }
 };
 
 // Casts up to 16 cells as one coherent packet; fills one signature per cell, and k values where it is nonzero.
+// `deepest` keeps the most hits any one ray had.
 void cast_cells(RTCScene scene, const Frame& f, const Evaluator& eval, bool jitter, const Cell* cells, int count,
-                uint64_t* sig, double* vals, uint64_t& overflow) {
+                uint64_t* sig, double* vals, uint32_t& deepest) {
   alignas(64) int valid[16];
   alignas(64) RTCRayHit16 rh;
-  std::array<RayHits, 16> hits;
+  // Per thread, reused: a hit list keeps its capacity, so deep stacks do not allocate per packet.
+  thread_local std::array<RayHits, 16> hits;
   std::array<Eigen::Vector3d, 16> origin;
   for (int l = 0; l < 16; ++l) {
     valid[l] = l < count ? -1 : 0;
     origin[l] = l < count ? rays::cell_origin(f, cells[l], jitter) : f.origin0;
     rays::set_ray(rh, l, origin[l], f.dir, float(f.tfar));
+    hits[l].h.clear();
   }
   rays::CollectContext cc;
   rtcInitIntersectContext(&cc.ctx);
@@ -92,7 +122,7 @@ void cast_cells(RTCScene scene, const Frame& f, const Evaluator& eval, bool jitt
   cc.hits = hits.data();
   rtcIntersect16(valid, scene, &cc.ctx, &rh);
   for (int l = 0; l < count; ++l) {
-    if (hits[l].overflow) ++overflow;
+    deepest = std::max(deepest, uint32_t(hits[l].h.size()));
     sig[l] = eval(hits[l], origin[l], vals + size_t(l) * eval.k);
   }
 }
@@ -179,7 +209,8 @@ RayPassResult ray_pass(const RayPassInput& in) {
     std::vector<double> vals;  // k values of each phase-1 pixel with a nonzero signature, in slot order
     std::vector<double> acc;
     RayPassResult err;
-    uint64_t rays = 0, overflow = 0;
+    uint64_t rays = 0;
+    uint32_t deepest = 0;
   };
   std::vector<TileOut> out(tiles);
 
@@ -188,7 +219,7 @@ RayPassResult ray_pass(const RayPassInput& in) {
     uint64_t s[16];
     std::vector<double> v(16 * size_t(k));
     rays::for_each_packet(f, t, [&](const Cell* cells, const int* idx, int count) {
-      cast_cells(scene.get(), f, eval, in.jitter, cells, count, s, v.data(), out[t].overflow);
+      cast_cells(scene.get(), f, eval, in.jitter, cells, count, s, v.data(), out[t].deepest);
       out[t].rays += count;
       for (int l = 0; l < count; ++l) {
         sig[idx[l]] = s[l];
@@ -252,7 +283,7 @@ RayPassResult ray_pass(const RayPassInput& in) {
       for (size_t c0 = 0; c0 < level.size(); c0 += 16) {
         const int count = int(std::min<size_t>(16, level.size() - c0));
         cast_cells(scene.get(), f, eval, in.jitter, level.data() + c0, count, s.data() + c0, v.data() + c0 * k,
-                   o.overflow);
+                   o.deepest);
         o.rays += count;
       }
       std::vector<Cell> next;
@@ -305,7 +336,7 @@ RayPassResult ray_pass(const RayPassInput& in) {
   for (const TileOut& o : out) {  // fixed tile order: identical bits for any thread count
     for (int m = 0; m < k; ++m) r.correction[m] += o.acc[m];
     r.rays += o.rays;
-    r.overflow_rays += o.overflow;
+    r.deepest_stack = std::max(r.deepest_stack, o.deepest);
     r.var_srp_force += o.err.var_srp_force;
     r.var_srp_torque += o.err.var_srp_torque;
     r.var_drag_force += o.err.var_drag_force;

@@ -86,9 +86,12 @@ DirectionResult Solver::solve(const Eigen::Vector3d& dir_in) const {
 
   RayPassResult pass;
   uint64_t rays = 0;
+  uint32_t deepest = 0;
+  bool met = true;
   for (;;) {
     pass = ray_pass(in);
     rays += pass.rays;
+    deepest = std::max(deepest, pass.deepest_stack);
     if (!by_tolerance) break;
     // Halve the pixel until the estimated error meets the target on both force sums (or pixels get absurd).
     auto force = [&](int at, const std::vector<double>& v) {
@@ -100,7 +103,8 @@ DirectionResult Solver::solve(const Eigen::Vector3d& dir_in) const {
     // A zero force has no relative error to meet (0/0 would be NaN and end the search unchecked).
     auto over = [&](double var, double f) { return f > 0.0 ? 3.0 * std::sqrt(var) / (settings_.tolerance * f) : 0.0; };
     const double ratio = std::max(over(pass.var_srp_force, fs), over(pass.var_drag_force, fd));
-    if (!(ratio > 1.0)) break;
+    met = !(ratio > 1.0);
+    if (met) break;
     // The shadow error falls about as pixel^1.5 (docs/solver.md): jump near the pixel that meets the target,
     // but never below R/4096 nor below what the memory budget allows; stop once there.
     const double next = std::max({in.pixel * std::clamp(0.85 * std::pow(ratio, -1.0 / 1.5), 0.125, 0.5),
@@ -118,6 +122,8 @@ DirectionResult Solver::solve(const Eigen::Vector3d& dir_in) const {
   r.drag = {vec(Accumulator::kDragF), vec(Accumulator::kDragT)};
   r.lit_area = total[Accumulator::kLit];
   r.rays = rays;
+  r.deepest_stack = deepest;
+  r.tolerance_met = met;
   // Three standard deviations of the boundary-cell error model (ray_pass.cpp): the reported error bound.
   r.err_srp_force = 3.0 * std::sqrt(pass.var_srp_force);
   r.err_srp_torque = 3.0 * std::sqrt(pass.var_srp_torque);

@@ -271,7 +271,7 @@ BuildOutcome build_table(const Geometry& geometry, SolverSettings settings, cons
 
   // A stop that arrived while the scene was built (a Ctrl-C during loading) starts no work at all.
   std::atomic<bool> cancel{cfg.stop != nullptr && cfg.stop->load()};
-  std::atomic<size_t> nodes_done{resumed}, solved{0};
+  std::atomic<size_t> nodes_done{resumed}, solved{0}, untolerated{0};
   std::exception_ptr error;
   std::mutex m;
   std::condition_variable cv;
@@ -285,7 +285,9 @@ BuildOutcome build_table(const Geometry& geometry, SolverSettings settings, cons
           for (size_t k = r.begin(); k != r.end(); ++k) {
             if (cancel.load(std::memory_order_relaxed)) return;  // in-flight directions finish; no new ones
             const size_t u = todo[k];
-            direction_values(solver.solve(nodes.direction(u)), settings.basis, values.data() + u * C);
+            const DirectionResult res = solver.solve(nodes.direction(u));
+            if (!res.tolerance_met) untolerated.fetch_add(1, std::memory_order_relaxed);
+            direction_values(res, settings.basis, values.data() + u * C);
             done[u].store(1, std::memory_order_release);  // publishes the values to the checkpoint writer
             nodes_done.fetch_add(nodes.multiplicity(u), std::memory_order_relaxed);
             solved.fetch_add(1, std::memory_order_relaxed);
@@ -352,6 +354,7 @@ BuildOutcome build_table(const Geometry& geometry, SolverSettings settings, cons
   out.total = N;
   out.resumed = resumed;
   out.solved = solved.load();
+  out.tolerance_not_met = untolerated.load();
   out.done = nodes_done.load();
   out.checkpoint = ckpt;
   if (error) {

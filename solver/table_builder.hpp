@@ -85,6 +85,7 @@ struct BuildOutcome {
   size_t done = 0, total = 0;  // grid nodes
   size_t resumed = 0;        // grid nodes taken from a checkpoint
   size_t solved = 0;         // unique directions solved in this run
+  size_t tolerance_not_met = 0;  // of those, directions whose error estimate missed the tolerance
   double seconds = 0.0;
   std::filesystem::path checkpoint;  // where progress was saved when !complete
 };

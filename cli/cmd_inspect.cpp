@@ -7,7 +7,10 @@
 
 #include "cli/command.hpp"
 #include "cli/json_out.hpp"
+#include "geometry/coincident_faces.hpp"
 #include "geometry/geometry.hpp"
+#include "geometry/scene.hpp"
+#include "solver/stack_survey.hpp"
 
 namespace facetray::cli {
 namespace {
@@ -26,7 +29,21 @@ uint64_t two_sided_count(const Geometry& g, uint32_t first, uint32_t count) {
   return n;
 }
 
-nlohmann::json inspect_json(const Geometry& g) {
+// What the mesh checks cannot see from the winding alone: coincident faces and how deep the surface stacks are.
+struct Survey {
+  CoincidenceReport coincident;
+  StackSurvey stacks;
+};
+
+Survey survey(const Geometry& g) {
+  Survey s;
+  s.coincident = find_coincident_faces(g);
+  const Scene scene(g);
+  s.stacks = survey_stacks(scene, cube_directions(), scene.radius() / 256.0);
+  return s;
+}
+
+nlohmann::json inspect_json(const Geometry& g, const Survey& sv) {
   const Eigen::AlignedBox3d box = g.bbox();
   nlohmann::json components = nlohmann::json::array();
   for (size_t i = 0; i < g.components.size(); ++i) {
@@ -39,7 +56,14 @@ nlohmann::json inspect_json(const Geometry& g) {
                           {"open_edges", c.open_edges},
                           {"nonmanifold_edges", c.nonmanifold_edges},
                           {"degenerate_dropped", c.degenerate_dropped},
-                          {"two_sided_triangles", two_sided_count(g, c.first_triangle, c.triangle_count)}});
+                          {"two_sided_triangles", two_sided_count(g, c.first_triangle, c.triangle_count)},
+                          {"shells", sv.coincident.components[i].shells},
+                          {"duplicated_shells", sv.coincident.components[i].duplicated_shells},
+                          {"coincident_pairs", sv.coincident.components[i].coincident_pairs},
+                          {"coincident_pairs_with_other_components", sv.coincident.components[i].cross_component_pairs},
+                          {"coincident_pairs_back_to_back", sv.coincident.components[i].opposed_pairs},
+                          {"coincident_area", sv.coincident.components[i].coincident_area},
+                          {"deepest_stack", sv.stacks.component_deepest[i]}});
   }
   return {{"name", g.spec.name},
           {"file", g.spec.file.string()},
@@ -59,6 +83,10 @@ nlohmann::json inspect_json(const Geometry& g) {
           {"nonmanifold_edges", g.nonmanifold_edges},
           {"orientation", g.orientation},
           {"two_sided_triangles", two_sided_count(g, 0, static_cast<uint32_t>(g.size()))},
+          {"coincident_pairs", sv.coincident.pairs},
+          {"stack_survey",
+           {{"directions", 26}, {"pixel", sv.stacks.pixel}, {"rays", sv.stacks.rays},
+            {"deepest_stack", sv.stacks.deepest}, {"deepest_dir", vec_json(sv.stacks.deepest_dir)}}},
           {"units_warning", g.units_warning.empty() ? nlohmann::json() : nlohmann::json(g.units_warning)},
           {"warnings", g.warnings}};
 }
@@ -69,7 +97,7 @@ std::string vec_text(const Eigen::Vector3d& v) {
   return s.str();
 }
 
-void print_text(const Geometry& g) {
+void print_text(const Geometry& g, const Survey& sv) {
   const Eigen::AlignedBox3d box = g.bbox();
   std::cout << std::setprecision(6);
   std::cout << "model       " << g.spec.name << " (" << g.spec.file.string() << ")\n"
@@ -81,14 +109,24 @@ void print_text(const Geometry& g) {
             << box.diagonal().norm() << " m\n"
             << "reference   " << vec_text(g.spec.reference_point) << " m\n"
             << "checks      " << g.open_edges << " open edges, " << g.nonmanifold_edges
-            << " non-manifold edges, orientation " << g.orientation << "\n";
+            << " non-manifold edges, orientation " << g.orientation << "\n"
+            << "coincident  " << sv.coincident.pairs << " overlapping coplanar face pairs\n"
+            << "stacks      up to " << sv.stacks.deepest << " surfaces along one ray (26 directions, pixel "
+            << sv.stacks.pixel << " m), first seen along " << vec_text(sv.stacks.deepest_dir) << "\n";
   if (!g.units_warning.empty()) std::cout << "units check " << g.units_warning << "\n";
   std::cout << "\ncomponents  " << std::left << std::setw(20) << "name" << std::right << std::setw(10)
-            << "triangles" << std::setw(14) << "area m^2" << "  orientation (open / non-manifold edges)\n";
-  for (const auto& c : g.components)
+            << "triangles" << std::setw(14) << "area m^2" << std::setw(8) << "shells" << std::setw(12)
+            << "duplicated" << std::setw(12) << "coincident" << std::setw(8) << "stack"
+            << "  orientation (open / non-manifold edges)\n";
+  for (size_t i = 0; i < g.components.size(); ++i) {
+    const ComponentInfo& c = g.components[i];
+    const ComponentCoincidence& k = sv.coincident.components[i];
     std::cout << "            " << std::left << std::setw(20) << c.name << std::right << std::setw(10)
-              << c.triangle_count << std::setw(14) << c.area << "  " << c.orientation << " (" << c.open_edges
-              << " / " << c.nonmanifold_edges << ")\n";
+              << c.triangle_count << std::setw(14) << c.area << std::setw(8) << k.shells << std::setw(12)
+              << k.duplicated_shells << std::setw(12) << k.coincident_pairs << std::setw(8)
+              << sv.stacks.component_deepest[i] << "  " << c.orientation << " (" << c.open_edges << " / "
+              << c.nonmanifold_edges << ")\n";
+  }
   std::cout << "\nmaterials   " << std::left << std::setw(20) << "name" << std::right << std::setw(10)
             << "triangles" << "\n";
   for (const auto& [name, n] : count_materials(g, g.front_material))
@@ -101,8 +139,9 @@ void print_text(const Geometry& g) {
 
 void run_inspect(const std::string& path, bool json) {
   const Geometry g = load_geometry(path);  // InputError propagates: main() prints it and exits 2
-  if (json) std::cout << inspect_json(g).dump(2) << "\n";
-  else print_text(g);
+  const Survey sv = survey(g);
+  if (json) std::cout << inspect_json(g, sv).dump(2) << "\n";
+  else print_text(g, sv);
 }
 
 const Command kInspect("inspect", "Describe a model or mesh: triangles, area, bbox, materials and mesh checks",

@@ -219,6 +219,7 @@ SurfaceCheck check_surface(const std::vector<Eigen::Vector3d>& vertices, const s
     if (!shell_two_sided[s]) out.flip[t] = state[t] ^ shell_flip[s];
   }
   out.orientation = combine_orientations(shell_orientation);
+  out.shell = std::move(shell_of);
   return out;
 }
 

@@ -25,6 +25,7 @@ struct SurfaceCheck {
   std::string orientation;         // of the winding as read: "outward" | "inward" | "mixed" | "open"
   std::vector<uint8_t> flip;       // per triangle: 1 = reverse its winding so its normal points outward
   std::vector<uint8_t> two_sided;  // per triangle: 1 = its shell has no known outward side
+  std::vector<uint32_t> shell;     // per triangle: index of its shell
   uint32_t shells = 0;             // edge-connected pieces
   uint32_t open_shells = 0;        // shells with open edges (two-sided)
   uint32_t inward_shells = 0;      // consistent but wound inward (flipped)

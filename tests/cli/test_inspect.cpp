@@ -142,3 +142,44 @@ TEST_F(InspectCli, TextOutput) {
 }
 
 }  // namespace
+
+// Two coincident copies of a unit cube as two components: 12 overlapping triangle pairs (same split), each
+// cube one duplicated shell; a ray along +x crosses 2 faces of each copy, so every stack holds at least 4.
+TEST_F(InspectCli, ReportsCoincidentFacesDuplicatedShellsAndStackDepth) {
+  cube("a.obj", 1.0);
+  cube("b.obj", 1.0);
+  const fs::path model = write("twin.toml",
+                               "name = \"twin\"\nunits = \"m\"\n[materials.m]\nspecular = 0\ndiffuse = 0\n"
+                               "[[components]]\nname = \"a\"\nmesh = \"a.obj\"\nmaterial = \"m\"\n"
+                               "[[components]]\nname = \"b\"\nmesh = \"b.obj\"\nmaterial = \"m\"\n");
+  const Output r = facetray::test::run_facetray("inspect --json '" + model.string() + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["coincident_pairs"].get<int>(), 12);
+  EXPECT_GE(j["stack_survey"]["deepest_stack"].get<int>(), 4);
+  for (const auto& c : j["components"]) {
+    EXPECT_EQ(c["shells"].get<int>(), 1);
+    EXPECT_EQ(c["duplicated_shells"].get<int>(), 1);
+    EXPECT_EQ(c["coincident_pairs_with_other_components"].get<int>(), 12);
+    EXPECT_NEAR(c["coincident_area"].get<double>(), 6.0, 1e-9);
+    EXPECT_GE(c["deepest_stack"].get<int>(), 2);
+  }
+}
+
+// The real meshes: Aquarius's stacks are deep (the 16-hit cap this report was made to find), and LRO's three
+// parts each get their survey. Lower bounds only: no third party counted these.
+TEST_F(InspectCli, RealMeshesReportTheirStacks) {
+  const Output a = facetray::test::run_facetray("inspect --json '" + std::string(FACETRAY_TEST_DATA) +
+                                                "/aquarius/Aquarius_A.glb'");
+  ASSERT_EQ(a.status, 0) << a.err;
+  const auto ja = nlohmann::json::parse(a.out);
+  EXPECT_GT(ja["stack_survey"]["deepest_stack"].get<int>(), 16);
+  EXPECT_GT(ja["coincident_pairs"].get<int>(), 0);
+  EXPECT_GT(ja["components"][0]["duplicated_shells"].get<int>(), 0);
+  const Output l = facetray::test::run_facetray("inspect --json '" + std::string(FACETRAY_TEST_DATA) +
+                                                "/lro/SA.obj'");
+  ASSERT_EQ(l.status, 0) << l.err;
+  const auto jl = nlohmann::json::parse(l.out);
+  EXPECT_GE(jl["stack_survey"]["deepest_stack"].get<int>(), 2);  // a two-sided array: front and back at least
+  EXPECT_EQ(jl["components"][0]["open_edges"].get<int>(), jl["open_edges"].get<int>());
+}

@@ -1,0 +1,70 @@
+// Stack survey (solver/stack_survey.hpp): the solver's launch frame and hit filter, counting instead of summing.
+#include "solver/stack_survey.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <array>
+#include <mutex>
+
+#include "solver/ray_frame.hpp"
+
+namespace facetray {
+
+std::vector<Eigen::Vector3d> cube_directions() {
+  std::vector<Eigen::Vector3d> d;
+  for (int x = -1; x <= 1; ++x)
+    for (int y = -1; y <= 1; ++y)
+      for (int z = -1; z <= 1; ++z)
+        if (x || y || z) d.push_back(Eigen::Vector3d(x, y, z).normalized());
+  return d;
+}
+
+StackSurvey survey_stacks(const Scene& scene, const std::vector<Eigen::Vector3d>& dirs, double pixel) {
+  const Geometry& g = scene.geometry();
+  StackSurvey out;
+  out.pixel = pixel;
+  out.component_deepest.assign(g.components.size(), 0);
+  std::mutex m;
+  for (const Eigen::Vector3d& d : dirs) {
+    const rays::Frame f = rays::make_frame(scene, d, pixel, 0);
+    const size_t tiles = size_t(f.tiles_x) * f.tiles_x;
+    tbb::parallel_for(size_t(0), tiles, [&](size_t t) {
+      std::vector<uint32_t> per(g.components.size(), 0), deepest_comp(g.components.size(), 0);
+      uint32_t deepest = 0;
+      uint64_t rays = 0;
+      alignas(64) int valid[16];
+      alignas(64) RTCRayHit16 rh;
+      std::array<rays::RayHits, 16> hits;
+      rays::for_each_packet(f, t, [&](const rays::Cell* cells, const int*, int count) {
+        for (int l = 0; l < 16; ++l) {
+          valid[l] = l < count ? -1 : 0;
+          rays::set_ray(rh, l, l < count ? rays::cell_origin(f, cells[l], false) : f.origin0, f.dir, float(f.tfar));
+          hits[l].h.clear();
+        }
+        rays::CollectContext cc;
+        rtcInitIntersectContext(&cc.ctx);
+        cc.ctx.filter = rays::collect_hits;
+        cc.hits = hits.data();
+        rtcIntersect16(valid, scene.get(), &cc.ctx, &rh);
+        rays += count;
+        for (int l = 0; l < count; ++l) {
+          deepest = std::max(deepest, uint32_t(hits[l].h.size()));
+          for (const auto& h : hits[l].h) ++per[g.component[h.prim]];
+          for (const auto& h : hits[l].h) {
+            uint32_t& c = per[g.component[h.prim]];
+            deepest_comp[g.component[h.prim]] = std::max(deepest_comp[g.component[h.prim]], c);
+            c = 0;
+          }
+        }
+      });
+      std::lock_guard<std::mutex> lock(m);
+      out.rays += rays;
+      if (deepest > out.deepest) out.deepest = deepest, out.deepest_dir = f.dir;
+      for (size_t c = 0; c < per.size(); ++c) out.component_deepest[c] = std::max(out.component_deepest[c], deepest_comp[c]);
+    });
+  }
+  return out;
+}
+
+}  // namespace facetray

@@ -67,6 +67,12 @@ endif()
 
 include(cmake/install.cmake OPTIONAL)
 
+# --- the independent first-hit reference (bench/reference): shares no code with solver/, judges it in tests and
+# bench (docs/solver.md, "The independent reference")
+if(NOT FACETRAY_RUNTIME_ONLY AND (FACETRAY_BUILD_TESTS OR FACETRAY_BUILD_BENCH))
+  add_subdirectory(bench/reference)
+endif()
+
 if(FACETRAY_BUILD_TESTS AND NOT FACETRAY_RUNTIME_ONLY)
   enable_testing()
   add_subdirectory(tests)

@@ -420,15 +420,26 @@ TEST(FirstHitArray, RejectsBadInput) {
   EXPECT_NO_THROW(moved.trace(Vector3d::UnitX(), p));
 }
 
-// Timing only (run with --gtest_also_run_disabled_tests): one Aquarius trace at R/1024 and R/4096.
-TEST(FirstHitArray, DISABLED_AquariusTiming) {
-  const FirstHitArray fha(load_geometry(kData / "aquarius" / "Aquarius_A.glb"));
-  for (const double div : {1024.0, 4096.0})
-    for (const bool parallel : {true, false}) {
-      const double p = fha.radius() / div;
-      const FirstHitResult r = fha.trace(Vector3d(0.866, 0.0, 0.5), p, {}, parallel);
-      std::printf("aquarius R/%g %s: %llu rays (%.0f hit), %.3f s, %.2f Mrays/s, S = %.6f m^2\n", div,
-                  parallel ? "parallel" : "serial", (unsigned long long)r.rays, r.silhouette / (p * p), r.seconds,
-                  r.rays / r.seconds * 1e-6, r.silhouette);
-    }
+
+// Stratified jitter is unbiased: over 32 seeds the cube's mean silhouette lies within 4 standard errors of the
+// exact |dx| + |dy| + |dz| (the spread of the seeds gives the standard error), while pixel centres at the same
+// pitch alias against the cube's edges. Seed 0 is the classic pixel-centre array.
+TEST(FirstHitArray, JitteredIsUnbiasedAndSeedZeroIsCentres) {
+  const Geometry g =
+      make_model("cube-jitter", kBlack, {{"cube", fx::box(Vector3d::Zero(), Vector3d::Ones()), "black", ""}},
+                 Vector3d::Constant(0.5));
+  const FirstHitArray fha(g);
+  const Vector3d d = Vector3d(0.3, -0.5, 0.8).normalized();
+  const double exact = box_area(Vector3d::Ones(), d), p = fha.radius() / 64;
+  EXPECT_EQ(fha.trace(d, p, {}, true, 0).silhouette, fha.trace(d, p).silhouette);
+  double sum = 0, sum2 = 0;
+  const int n = 32;
+  for (int seed = 1; seed <= n; ++seed) {
+    const double s = fha.trace(d, p, {}, true, uint64_t(seed)).silhouette;
+    sum += s, sum2 += s * s;
+  }
+  const double mean = sum / n, sd = std::sqrt(std::max(0.0, sum2 / n - mean * mean)), se = sd / std::sqrt(n - 1.0);
+  EXPECT_GT(sd, 0.0);  // the seeds do move the rays
+  EXPECT_LT(std::abs(mean - exact), 4 * se) << "mean " << mean << " exact " << exact << " se " << se;
+  EXPECT_LE(sd, pixel_bound(box_perimeter(Vector3d::Ones(), d), p));
 }

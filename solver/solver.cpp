@@ -16,6 +16,11 @@
 
 namespace facetray {
 
+// The reported error is this many standard deviations of the boundary-cell model (ray_pass.cpp). The model sees
+// only edges that samples straddle; 4 rather than 3 covers what it misses (sub-pixel features) in >= 99 % of the
+// cases bench_accuracy measures against the independent reference (docs/solver.md, "Error estimate").
+constexpr double kErrorSigmas = 4.0;
+
 struct Solver::DragTables {
   physics::DragEnvironment env;
   std::vector<SideGroup> groups;
@@ -101,7 +106,7 @@ DirectionResult Solver::solve(const Eigen::Vector3d& dir_in) const {
     for (int m = 0; m < k; ++m) total[m] = exact[m] - pass.correction[m];
     const double fs = force(Accumulator::kSrpF, total).norm(), fd = force(Accumulator::kDragF, total).norm();
     // A zero force has no relative error to meet (0/0 would be NaN and end the search unchecked).
-    auto over = [&](double var, double f) { return f > 0.0 ? 3.0 * std::sqrt(var) / (settings_.tolerance * f) : 0.0; };
+    auto over = [&](double var, double f) { return f > 0.0 ? kErrorSigmas * std::sqrt(var) / (settings_.tolerance * f) : 0.0; };
     const double ratio = std::max(over(pass.var_srp_force, fs), over(pass.var_drag_force, fd));
     met = !(ratio > 1.0);
     if (met) break;
@@ -124,11 +129,10 @@ DirectionResult Solver::solve(const Eigen::Vector3d& dir_in) const {
   r.rays = rays;
   r.deepest_stack = deepest;
   r.tolerance_met = met;
-  // Three standard deviations of the boundary-cell error model (ray_pass.cpp): the reported error bound.
-  r.err_srp_force = 3.0 * std::sqrt(pass.var_srp_force);
-  r.err_srp_torque = 3.0 * std::sqrt(pass.var_srp_torque);
-  r.err_drag_force = 3.0 * std::sqrt(pass.var_drag_force);
-  r.err_drag_torque = 3.0 * std::sqrt(pass.var_drag_torque);
+  r.err_srp_force = kErrorSigmas * std::sqrt(pass.var_srp_force);
+  r.err_srp_torque = kErrorSigmas * std::sqrt(pass.var_srp_torque);
+  r.err_drag_force = kErrorSigmas * std::sqrt(pass.var_drag_force);
+  r.err_drag_torque = kErrorSigmas * std::sqrt(pass.var_drag_torque);
   if (settings_.basis) {
     r.basis.resize(materials.size());
     for (size_t m = 0; m < materials.size(); ++m) {

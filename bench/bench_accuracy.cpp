@@ -1,83 +1,167 @@
-// Benchmark 6: accuracy per cost. Force and torque error against a converged reference (very fine uniform
-// jittered pixels, which are unbiased) as a function of rays per direction, for adaptive refinement and for uniform pixels; from the two
-// curves, how many rays uniform sampling needs for the error adaptive refinement reaches.
+// Benchmark 6: accuracy per cost against the independent reference (bench/reference: a plain first-hit pixel
+// array sharing no code with solver/), and the classic method side by side (docs/performance.md, docs/solver.md).
+//
+// For each mesh and the same Fibonacci directions:
+//   truth         the reference with stratified jitter at R/4096 (R/8192 with --full), the mean of two seeds;
+//                 its own error is estimated as half their difference (jitter makes it unbiased, and free of the
+//                 aliasing that keeps pixel centres near 1e-4 on LRO however fine);
+//   classic       the reference itself at R/64 ... R/4096: the method SPAD and pyRTX users run, timed;
+//   facetray      the solver over a ladder of settings (uniform, adaptive, tolerance), timed;
+//   coverage      for every (direction x vector) case of every facetray setting: does the reported error bound
+//                 the true error? Counted only where the truth's own error is below a tenth of the solver's.
+// The headline: facetray time / classic time at equal mean true force error (1e-2, 1e-3, 1e-4), log-log
+// interpolation on each method's cost curve.
 #include <algorithm>
 #include <cmath>
 #include <iostream>
 
 #include "bench/common.hpp"
+#include "bench/reference/first_hit_array.hpp"
+#include "solver/facet_laws.hpp"
 #include "solver/solver.hpp"
 
 using namespace facetray;
 using namespace facetray::bench;
 using nlohmann::json;
+using Eigen::Vector3d;
+namespace ref = facetray::reference;
 
 namespace {
 
-struct Point {
-  std::string label;
-  double pixel = 0;
-  int depth = 0;
-  double rays = 0, seconds = 0;                            // mean per direction
-  double srp_f_mean = 0, srp_f_max = 0, srp_t_mean = 0, srp_t_max = 0;
-  double drag_f_mean = 0, drag_f_max = 0, drag_t_mean = 0, drag_t_max = 0;
-  double est_over_true = 0;  // median over directions of the solver's SRP force estimate / actual error
+// The four vectors every result has, and the lit cross-section.
+struct Values {
+  Vector3d v[4];  // srp force, srp torque, drag force, drag torque
+  double lit = 0;
+};
+const char* kVector[4] = {"srp_force", "srp_torque", "drag_force", "drag_torque"};
+
+Values of(const DirectionResult& r) { return {{r.srp.force, r.srp.torque, r.drag.force, r.drag.torque}, r.lit_area}; }
+Values of(const ref::FirstHitResult& r) {
+  return {{r.srp.force, r.srp.torque, r.drag.force, r.drag.torque}, r.lit};
+}
+
+// Relative errors: forces by |F|, torques by |F| R (|T| itself vanishes at symmetric directions).
+struct Rel {
+  double e[4] = {0, 0, 0, 0};
+  double lit = 0;
+};
+Rel relative(const Values& a, const Values& truth, double R) {
+  Rel r;
+  for (int k = 0; k < 4; ++k) {
+    const double scale = truth.v[k & 2].norm() * (k & 1 ? R : 1.0);
+    r.e[k] = scale > 0 ? (a.v[k] - truth.v[k]).norm() / scale : 0.0;
+  }
+  r.lit = truth.lit > 0 ? std::abs(a.lit - truth.lit) / truth.lit : 0.0;
+  return r;
+}
+
+struct Stat {
+  std::vector<double> x;
+  double mean() const {
+    double s = 0;
+    for (double v : x) s += v;
+    return x.empty() ? 0 : s / double(x.size());
+  }
+  double max() const { return x.empty() ? 0 : *std::max_element(x.begin(), x.end()); }
+  double median() const {
+    if (x.empty()) return std::nan("");
+    std::vector<double> s = x;
+    std::nth_element(s.begin(), s.begin() + s.size() / 2, s.end());
+    return s[s.size() / 2];
+  }
 };
 
-double rel(const Eigen::Vector3d& a, const Eigen::Vector3d& ref) { return (a - ref).norm() / ref.norm(); }
-
-Point measure(const Geometry& g, SolverSettings s, const std::vector<Eigen::Vector3d>& dirs,
-              const std::vector<DirectionResult>& ref, const std::string& label) {
-  const Solver solver(g, s);
-  Point p;
-  p.label = label;
-  p.pixel = s.pixel;
-  p.depth = s.adaptive ? s.max_depth : 0;
-  std::vector<double> ratio;
-  const double n = double(dirs.size());
-  for (size_t i = 0; i < dirs.size(); ++i) {
-    const double t0 = now_s();
-    const DirectionResult r = solver.solve(dirs[i]);
-    p.seconds += (now_s() - t0) / n;
-    p.rays += double(r.rays) / n;
-    const double e[4] = {rel(r.srp.force, ref[i].srp.force), rel(r.srp.torque, ref[i].srp.torque),
-                         rel(r.drag.force, ref[i].drag.force), rel(r.drag.torque, ref[i].drag.torque)};
-    double* mean[4] = {&p.srp_f_mean, &p.srp_t_mean, &p.drag_f_mean, &p.drag_t_mean};
-    double* max[4] = {&p.srp_f_max, &p.srp_t_max, &p.drag_f_max, &p.drag_t_max};
+struct Row {
+  std::string method, label;
+  double seconds = 0, rays = 0;  // mean per direction
+  Stat err[4], lit;
+  // Error estimate against the truth (facetray rows only).
+  int cases = 0, covered = 0, skipped = 0, untolerated = 0;
+  Stat ratio;  // reported error / true error
+  json misses = json::array();  // the cases the estimate did not cover
+  json to_json() const {
+    json j = {{"method", method}, {"label", label}, {"seconds_per_direction", seconds}, {"rays_per_direction", rays},
+              {"lit_rel_mean", lit.mean()}, {"lit_rel_max", lit.max()}};
     for (int k = 0; k < 4; ++k) {
-      *mean[k] += e[k] / n;
-      *max[k] = std::max(*max[k], e[k]);
+      j[std::string(kVector[k]) + "_rel_mean"] = err[k].mean();
+      j[std::string(kVector[k]) + "_rel_max"] = err[k].max();
     }
-    const double abs_err = (r.srp.force - ref[i].srp.force).norm();
-    if (abs_err > 0) ratio.push_back(r.err_srp_force / abs_err);
+    if (method == "facetray")
+      j["estimate"] = {{"cases", cases}, {"covered", covered}, {"skipped_reference_too_coarse", skipped},
+                       {"coverage", cases ? double(covered) / cases : std::nan("")},
+                       {"median_reported_over_true", ratio.median()}, {"tolerance_not_met", untolerated},
+                       {"misses", misses}};
+    return j;
   }
-  if (!ratio.empty()) {
-    std::nth_element(ratio.begin(), ratio.begin() + ratio.size() / 2, ratio.end());
-    p.est_over_true = ratio[ratio.size() / 2];
+};
+
+ref::DragStream stream_of(const Geometry& g) {
+  const physics::DragEnvironment env = physics::resolve_drag(g.spec.drag, g.spec.file.string());
+  switch (env.model) {
+    case physics::DragModel::flat_plate: return {ref::DragLaw::flat_plate};
+    case physics::DragModel::newton: return {ref::DragLaw::newton};
+    case physics::DragModel::sentman: return {ref::DragLaw::sentman, env.speed_ratio, env.temperature};
+    default: throw std::invalid_argument("bench_accuracy: the reference has flat_plate, newton and sentman only");
   }
-  return p;
 }
 
-json point_json(const Point& p) {
-  return {{"label", p.label},           {"pixel_m", p.pixel},
-          {"max_depth", p.depth},       {"rays_per_direction", p.rays},
-          {"seconds_per_direction", p.seconds},
-          {"srp_force_rel_mean", p.srp_f_mean},   {"srp_force_rel_max", p.srp_f_max},
-          {"srp_torque_rel_mean", p.srp_t_mean},  {"srp_torque_rel_max", p.srp_t_max},
-          {"drag_force_rel_mean", p.drag_f_mean}, {"drag_force_rel_max", p.drag_f_max},
-          {"drag_torque_rel_mean", p.drag_t_mean}, {"drag_torque_rel_max", p.drag_t_max},
-          {"estimate_over_true_median", p.est_over_true}};
-}
-
-// Rays the uniform curve needs at error e: log-log interpolation between its bracketing points (NaN outside).
-double uniform_rays_at(const std::vector<Point>& uni, double e) {
-  for (size_t i = 0; i + 1 < uni.size(); ++i) {
-    const double e0 = uni[i].srp_f_mean, e1 = uni[i + 1].srp_f_mean;
-    if ((e0 - e) * (e1 - e) > 0 || e0 == e1) continue;
-    const double t = std::log(e / e0) / std::log(e1 / e0);
-    return std::exp(std::log(uni[i].rays) + t * std::log(uni[i + 1].rays / uni[i].rays));
+// Time at `target` mean force error along a cost curve (log-log between the bracketing points of its Pareto
+// front, sorted by time); NaN where the curve does not reach the target.
+double time_at(std::vector<std::pair<double, double>> pts, double target) {  // (seconds, error)
+  std::sort(pts.begin(), pts.end());
+  std::vector<std::pair<double, double>> front;
+  for (const auto& p : pts)
+    if (front.empty() || p.second < front.back().second) front.push_back(p);
+  for (size_t i = 0; i < front.size(); ++i) {
+    if (front[i].second > target) continue;
+    if (i == 0) return front[0].first;  // the cheapest point is already better than the target
+    const auto [t0, e0] = front[i - 1];
+    const auto [t1, e1] = front[i];
+    const double u = std::log(target / e0) / std::log(e1 / e0);
+    return std::exp(std::log(t0) + u * std::log(t1 / t0));
   }
   return std::nan("");
+}
+
+// The unique directions of an az x el grid with `step` degrees (the poles once, +180 as -180).
+std::vector<Vector3d> grid_directions(double step) {
+  std::vector<Vector3d> d = {Vector3d::UnitZ(), -Vector3d::UnitZ()};
+  for (double el = -90 + step; el < 90 - 1e-9; el += step)
+    for (double az = -180; az < 180 - 1e-9; az += step) {
+      const double a = az * M_PI / 180, e = el * M_PI / 180;
+      d.emplace_back(std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), std::sin(e));
+    }
+  return d;
+}
+
+// A whole 10 deg table's directions at the model's default settings against the jittered reference at R/1024.
+json grid_check(const std::string& name, const Geometry& g, const ref::FirstHitArray& array,
+                const ref::DragStream& stream, double R, TextTable& table) {
+  const auto dirs = grid_directions(10.0);
+  const Solver solver(g, settings_from_model(g.spec));
+  Stat e[4], lit, own;
+  for (const Vector3d& d : dirs) {
+    const Values v = of(solver.solve(d));
+    const ref::FirstHitResult a = array.trace(d, array.radius() / 1024, stream, true, 1);
+    const Rel r = relative(v, of(a), R);
+    for (int k = 0; k < 4; ++k) e[k].x.push_back(r.e[k]);
+    lit.x.push_back(r.lit);
+  }
+  for (const Vector3d& d : {dirs[2], dirs[dirs.size() / 2], dirs.back()}) {  // the reference's own error
+    const ref::FirstHitResult a = array.trace(d, array.radius() / 1024, stream, true, 1);
+    const ref::FirstHitResult b = array.trace(d, array.radius() / 1024, stream, true, 2);
+    own.x.push_back((a.srp.force - b.srp.force).norm() / a.srp.force.norm() / std::sqrt(2.0));
+  }
+  table.add({name, std::to_string(dirs.size()), sci(lit.mean()), sci(lit.max()), sci(e[0].mean()), sci(e[0].max()),
+             sci(e[1].mean()), sci(e[1].max()), sci(e[2].mean()), sci(e[2].max()), sci(e[3].mean()),
+             sci(e[3].max()), sci(own.max())});
+  json j = {{"directions", dirs.size()}, {"reference", "jittered R/1024, one seed"},
+            {"reference_own_force_error_max", own.max()}, {"lit_rel_mean", lit.mean()}, {"lit_rel_max", lit.max()}};
+  for (int k = 0; k < 4; ++k) {
+    j[std::string(kVector[k]) + "_rel_mean"] = e[k].mean();
+    j[std::string(kVector[k]) + "_rel_max"] = e[k].max();
+  }
+  return j;
 }
 
 }  // namespace
@@ -85,88 +169,157 @@ double uniform_rays_at(const std::vector<Point>& uni, double e) {
 int main(int argc, char** argv) {
   try {
     const Options o = parse_options(argc, argv);
-    const auto names = models_or(o, {"sample-10k", "aquarius"});
-    const auto dirs = fibonacci_directions(o.full ? 24 : 8);
-    const double ref_div = o.full ? 2048.0 : 1024.0;
-    std::vector<double> ladder = {16.0, 32.0, 64.0, 128.0, 256.0};
-    if (o.full) ladder.push_back(512.0);
+    const auto names = models_or(o, {"aquarius", "lro", "sample"});
+    const auto dirs = fibonacci_directions(o.full ? 64 : 16);
+    const double truth_div = o.full ? 8192.0 : 4096.0;
     json result;
     result["machine"] = machine_info();
     result["directions"] = dirs.size();
-    TextTable t({"model", "sampling", "pixel", "rays/dir", "ms/dir", "srp F mean", "srp F max", "srp T mean",
-                 "drag F mean", "drag T mean", "est/true"});
-    TextTable saving({"model", "adaptive pixel", "srp F err", "adaptive rays", "uniform rays", "uniform / adaptive"});
+    result["truth"] = "bench/reference first-hit array, jittered, R/" + fmt(truth_div, 0) + ", mean of 2 seeds";
+    TextTable t({"model", "method", "setting", "ms/dir", "rays/dir", "lit mean", "srp F mean", "srp F max",
+                 "srp T mean", "drag F mean", "drag T mean", "est covers", "est/true"});
+    TextTable ratio({"model", "target", "classic ms/dir", "facetray ms/dir", "facetray / classic",
+                     "truth's own error"});
+    TextTable cover({"model", "cases", "covered", "coverage", "median est/true", "skipped (truth too coarse)"});
+    TextTable grid({"model", "directions", "lit mean", "lit max", "srp F mean", "srp F max", "srp T mean",
+                    "srp T max", "drag F mean", "drag F max", "drag T mean", "drag T max", "ref own"});
     for (const std::string& name : names) {
       const ModelRef m = model_ref(name, o.work);
       const Geometry g = load_geometry(m.path);
-      const SolverSettings model = settings_from_model(g.spec);
-      const double R = bounding_radius(g);
-      SolverSettings rs = model;
-      rs.tolerance = 0.0;
-      // Uniform jittered pixels: an unbiased estimate whatever the refinement rule does (docs/performance.md
-      // found adaptive refinement biased); fine enough that its own error is far below the ladder's.
-      rs.pixel = R / ref_div;
-      rs.max_depth = 0;
-      rs.adaptive = false;
-      std::vector<DirectionResult> ref;
+      const ref::FirstHitArray array(g);
+      const ref::DragStream stream = stream_of(g);
+      double R = 0;  // torque scale about the reference point
+      for (const auto& v : g.vertices) R = std::max(R, (v - g.spec.reference_point).norm());
+      const double Rs = array.radius();  // pixels are fractions of the bounding radius, as the solver's
+
+      std::vector<Values> truth, own_abs;  // own_abs: the truth's estimated own error, per vector
+      Stat own;                            // the same for the force, relative
       const double t0 = now_s();
-      {
-        const Solver solver(g, rs);
-        for (const auto& d : dirs) ref.push_back(solver.solve(d));
+      for (const auto& d : dirs) {
+        const Values a = of(array.trace(d, Rs / truth_div, stream, true, 1));
+        const Values b = of(array.trace(d, Rs / truth_div, stream, true, 2));
+        Values mean, err;
+        for (int k = 0; k < 4; ++k) mean.v[k] = 0.5 * (a.v[k] + b.v[k]), err.v[k] = 0.5 * (a.v[k] - b.v[k]);
+        mean.lit = 0.5 * (a.lit + b.lit);
+        truth.push_back(mean);
+        own_abs.push_back(err);
+        own.x.push_back(err.v[0].norm() / mean.v[0].norm());
       }
-      json jm;
-      jm["triangles"] = g.size();
-      jm["radius_m"] = R;
-      double ref_rays = 0, ref_est = 0;
-      for (const auto& r : ref) {
-        ref_rays += double(r.rays) / ref.size();
-        ref_est = std::max(ref_est, r.err_srp_force / r.srp.force.norm());
+      json jm = {{"triangles", g.size()}, {"radius_m", Rs}, {"torque_scale_m", R}, {"drag_model", g.spec.drag.model},
+                 {"truth", {{"pixel_m", Rs / truth_div}, {"seconds", now_s() - t0},
+                            {"own_force_error_mean", own.mean()}, {"own_force_error_max", own.max()}}}};
+
+      std::vector<Row> rows;
+      for (double div : {64.0, 128.0, 256.0, 512.0, 1024.0, 2048.0, 4096.0}) {
+        Row r{"classic", "R/" + fmt(div, 0)};
+        for (size_t i = 0; i < dirs.size(); ++i) {
+          const ref::FirstHitResult a = array.trace(dirs[i], Rs / div, stream);
+          r.seconds += a.seconds / double(dirs.size());
+          r.rays += double(a.rays) / double(dirs.size());
+          const Rel e = relative(of(a), truth[i], R);
+          for (int k = 0; k < 4; ++k) r.err[k].x.push_back(e.e[k]);
+          r.lit.x.push_back(e.lit);
+        }
+        rows.push_back(r);
       }
-      jm["reference"] = {{"pixel_m", rs.pixel}, {"max_depth", rs.max_depth}, {"rays_per_direction", ref_rays},
-                         {"seconds", now_s() - t0}, {"srp_force_estimated_rel_error_max", ref_est}};
-      std::vector<Point> ada, uni;
-      for (double div : ladder) {
-        SolverSettings s = rs;
-        s.adaptive = true;
-        s.pixel = R / div;
-        s.max_depth = 2;
-        ada.push_back(measure(g, s, dirs, ref, "adaptive"));
+
+      const SolverSettings model = settings_from_model(g.spec);
+      std::vector<std::pair<std::string, SolverSettings>> ladder;
+      const bool own_rays = g.spec.rays.pixel || g.spec.rays.tolerance;
+      ladder.push_back({(own_rays ? "model [rays]" : "default") +
+                            (model.tolerance > 0 ? " (tolerance " + sci(model.tolerance, 0) + ")" : std::string()),
+                        model});
+      for (double div : {32.0, 64.0, 128.0, 256.0, 512.0}) {
+        SolverSettings s;
+        s.pixel = Rs / div;
+        ladder.push_back({"R/" + fmt(div, 0) + " depth 2", s});
+      }
+      for (double div : {128.0, 512.0}) {
+        SolverSettings s;
+        s.pixel = Rs / div;
         s.adaptive = false;
-        uni.push_back(measure(g, s, dirs, ref, "uniform"));
+        ladder.push_back({"R/" + fmt(div, 0) + " uniform", s});
       }
-      {  // one finer uniform point, so the uniform curve reaches the errors adaptive refinement gets
-        SolverSettings s = rs;
-        s.pixel = R / (2.0 * ladder.back());
-        uni.push_back(measure(g, s, dirs, ref, "uniform"));
+      for (double tol : {1e-2, 1e-3, 3e-4, 1e-4}) {
+        SolverSettings s;
+        s.tolerance = tol;
+        ladder.push_back({"tolerance " + sci(tol, 0), s});
       }
-      // The model's own [rays] settings as `facetray build` would use them (a tolerance search, say).
-      const Point dp = measure(g, model, dirs, ref,
-                               model.tolerance > 0 ? "model [rays], tolerance " + sci(model.tolerance, 0) : "model [rays]");
-      for (const auto* list : {&ada, &uni})
-        for (const Point& p : *list) jm["curve"].push_back(point_json(p));
-      jm["model_default"] = point_json(dp);
-      for (const Point& p : ada) {
-        const double u = uniform_rays_at(uni, p.srp_f_mean);
-        jm["adaptive_saving"].push_back({{"pixel_m", p.pixel}, {"srp_force_rel_mean", p.srp_f_mean},
-                                         {"adaptive_rays", p.rays}, {"uniform_rays", u},
-                                         {"uniform_over_adaptive", u / p.rays}});
-        saving.add({name, "R/" + fmt(R / p.pixel, 0), sci(p.srp_f_mean), fmt(p.rays, 0),
-                    std::isnan(u) ? "outside curve" : fmt(u, 0), std::isnan(u) ? "" : fmt(u / p.rays, 2)});
+      const size_t model_row = rows.size();  // the first facetray row
+      for (const auto& [label, s] : ladder) {
+        const Solver solver(g, s);
+        Row r{"facetray", label};
+        for (size_t i = 0; i < dirs.size(); ++i) {
+          const double ts = now_s();
+          const DirectionResult d = solver.solve(dirs[i]);
+          r.seconds += (now_s() - ts) / double(dirs.size());
+          r.rays += double(d.rays) / double(dirs.size());
+          r.untolerated += !d.tolerance_met;
+          const Values v = of(d);
+          const Rel e = relative(v, truth[i], R);
+          for (int k = 0; k < 4; ++k) r.err[k].x.push_back(e.e[k]);
+          r.lit.x.push_back(e.lit);
+          const double reported[4] = {d.err_srp_force, d.err_srp_torque, d.err_drag_force, d.err_drag_torque};
+          for (int k = 0; k < 4; ++k) {
+            const double err = (v.v[k] - truth[i].v[k]).norm(), own_err = own_abs[i].v[k].norm();
+            if (!(own_err < 0.1 * err)) {
+              ++r.skipped;
+              continue;
+            }
+            ++r.cases;
+            r.covered += reported[k] >= err;
+            if (reported[k] < err)
+              r.misses.push_back({{"direction", i}, {"vector", kVector[k]}, {"true_error", err},
+                                  {"reported", reported[k]}, {"truth_own_error", own_err},
+                                  {"scale", truth[i].v[k & 2].norm() * (k & 1 ? R : 1.0)}});
+            r.ratio.x.push_back(reported[k] / err);
+          }
+        }
+        rows.push_back(r);
       }
-      auto row = [&](const Point& p) {
-        t.add({name, p.label + (p.depth ? " d" + std::to_string(p.depth) : ""),
-               p.pixel > 0 ? "R/" + fmt(R / p.pixel, 0) : "R/128",
-               fmt(p.rays, 0), fmt(p.seconds * 1e3, 1), sci(p.srp_f_mean), sci(p.srp_f_max), sci(p.srp_t_mean),
-               sci(p.drag_f_mean), sci(p.drag_t_mean), fmt(p.est_over_true, 2)});
-      };
-      for (const auto* list : {&ada, &uni})
-        for (const Point& p : *list) row(p);
-      row(dp);
+      const Row model_copy = rows[model_row];
+
+      std::vector<std::pair<double, double>> classic_curve, facetray_curve;
+      Row all{"facetray", "all settings"};
+      for (const Row& r : rows) {
+        (r.method == "classic" ? classic_curve : facetray_curve).push_back({r.seconds, r.err[0].mean()});
+        t.add({name, r.method, r.label, fmt(r.seconds * 1e3, 2), fmt(r.rays, 0), sci(r.lit.mean()),
+               sci(r.err[0].mean()), sci(r.err[0].max()), sci(r.err[1].mean()), sci(r.err[2].mean()),
+               sci(r.err[3].mean()),
+               r.method == "facetray" && r.cases ? fmt(100.0 * r.covered / r.cases, 1) + " %" : "",
+               r.method == "facetray" ? fmt(r.ratio.median(), 1) : ""});
+        jm["rows"].push_back(r.to_json());
+        if (r.method == "facetray") {
+          all.cases += r.cases, all.covered += r.covered, all.skipped += r.skipped;
+          all.ratio.x.insert(all.ratio.x.end(), r.ratio.x.begin(), r.ratio.x.end());
+        }
+      }
+      for (const Row* r : std::initializer_list<const Row*>{&model_copy, &all})
+        cover.add({name + ", " + r->label, std::to_string(r->cases), std::to_string(r->covered),
+                   r->cases ? fmt(100.0 * r->covered / r->cases, 1) + " %" : "-", fmt(r->ratio.median(), 2),
+                   std::to_string(r->skipped)});
+      jm["estimate_default"] = model_copy.to_json()["estimate"];
+      jm["estimate_all_settings"] = all.to_json()["estimate"];
+      for (double target : {1e-2, 1e-3, 1e-4}) {
+        const double tc = time_at(classic_curve, target), tf = time_at(facetray_curve, target);
+        const bool fine_enough = own.mean() < 0.1 * target;
+        ratio.add({name, sci(target, 0), std::isnan(tc) ? "not reached" : fmt(tc * 1e3, 2),
+                   std::isnan(tf) ? "not reached" : fmt(tf * 1e3, 2),
+                   std::isnan(tc) || std::isnan(tf) ? "-" : fmt(tf / tc, 2),
+                   sci(own.mean()) + (fine_enough ? "" : " (not 10x finer)")});
+        jm["ratio"].push_back({{"target", target}, {"classic_seconds", tc}, {"facetray_seconds", tf},
+                               {"facetray_over_classic", tf / tc}, {"truth_10x_finer", fine_enough}});
+      }
+      if (name == "lro") jm["grid_10deg"] = grid_check(name, g, array, stream, R, grid);
       result["models"][name] = jm;
     }
-    t.print("Accuracy per cost: relative error vs a reference (uniform pixels R/" + fmt(ref_div, 0) + "), " + std::to_string(dirs.size()) + " directions; est/true = median of the solver's "
-            "3-sigma SRP force estimate over the actual error");
-    saving.print("Adaptive refinement vs uniform pixels at equal mean SRP force error (rays per direction)");
+    t.print("Accuracy per cost against " + result["truth"].get<std::string>() + ", " + std::to_string(dirs.size()) +
+            " directions; errors relative to |F| (torques to |F| R); est covers = share of cases where the reported "
+            "error bounds the true error");
+    ratio.print("facetray / classic first-hit pixel array: time per direction at equal mean true force error");
+    cover.print("Error estimate coverage (cases = direction x {srp F, srp T, drag F, drag T})");
+    grid.print("A 10 deg grid at the model's default settings against the jittered reference at R/1024 (ref own = "
+               "its own SRP force error, from two seeds)");
     write_json(o.json, result);
     return 0;
   } catch (const std::exception& e) {

@@ -91,16 +91,37 @@ fs::path lro_model(const fs::path& work) {
   return model;
 }
 
+// Aquarius as one component of a specular and diffuse MLI-like material (the Draco glTF carries no optics), the
+// same model tests/solver/test_reference_agreement.cpp checks.
+fs::path aquarius_model(const fs::path& work) {
+  const fs::path dir = work / "aquarius";
+  const fs::path model = dir / "aquarius.toml";
+  fs::create_directories(dir);
+  std::ostringstream t;
+  t << "name = \"aquarius\"\nunits = \"m\"\n\n[materials.mli]\nspecular = 0.25\ndiffuse = 0.35\n\n"
+    << "[[components]]\nname = \"aquarius\"\nmesh = \""
+    << (fs::path(FACETRAY_BENCH_DATA) / "aquarius" / "Aquarius_A.glb").string() << "\"\nmaterial = \"mli\"\n";
+  const fs::path tmp = dir / (".aquarius.toml.tmp-" + std::to_string(getpid()));
+  {
+    std::ofstream f(tmp);
+    f << t.str();
+    if (!f) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  fs::rename(tmp, model);
+  return model;
+}
+
 }  // namespace
 
 ModelRef model_ref(const std::string& name, const fs::path& work) {
   static const std::map<std::string, int64_t> samples = {
-      {"sample-10k", 10'000}, {"sample-100k", 100'000}, {"sample-1m", 1'000'000}};
+      {"sample", SampleOptions{}.target_triangles}, {"sample-10k", 10'000}, {"sample-100k", 100'000},
+      {"sample-1m", 1'000'000}};
   if (auto it = samples.find(name); it != samples.end()) return {name, sample_model(it->second, work)};
-  if (name == "aquarius") return {name, fs::path(FACETRAY_BENCH_DATA) / "aquarius" / "Aquarius_A.glb"};
+  if (name == "aquarius") return {name, aquarius_model(work)};
   if (name == "lro") return {name, lro_model(work)};
   throw std::invalid_argument("unknown benchmark model '" + name +
-                              "' (expected sample-10k, sample-100k, sample-1m, aquarius or lro)");
+                              "' (expected sample, sample-10k, sample-100k, sample-1m, aquarius or lro)");
 }
 
 double bounding_radius(const Geometry& g) {

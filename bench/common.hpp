@@ -30,8 +30,8 @@ struct ModelRef {
   std::filesystem::path path;     // model file or bare mesh
 };
 
-// Known names: sample-10k, sample-100k, sample-1m (the sample spacecraft written once into `work`), aquarius
-// (tests/data/aquarius/Aquarius_A.glb), lro (tests/data/lro/*.obj assembled by a TOML written into `work`).
+// Known names: sample (as `facetray sample` writes it), sample-10k, sample-100k, sample-1m (the sample spacecraft
+// written once into `work`), aquarius (tests/data/aquarius/Aquarius_A.glb, an MLI-like material), lro (tests/data/lro/*.obj assembled by a TOML written into `work`).
 // Throws std::invalid_argument for an unknown name.
 ModelRef model_ref(const std::string& name, const std::filesystem::path& work);
 // Default model lists of the benchmarks.

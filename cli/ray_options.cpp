@@ -15,23 +15,23 @@ void add_ray_options(CLI::App& sub, RayOptions& r) {
 }
 
 SolverSettings solver_settings(const ModelSpec& spec, const RayOptions& r) {
-  SolverSettings s = settings_from_model(spec);
+  RayOverrides over;
   if (r.pixel) {
     if (!(*r.pixel > 0.0) || !std::isfinite(*r.pixel))
       throw InputError("--pixel " + text::shortest(*r.pixel) + ": expected a positive length in model units");
-    s.pixel = *r.pixel * spec.unit_scale;
+    over.pixel = *r.pixel * spec.unit_scale;
   }
   if (r.tolerance) {
     if (!(*r.tolerance > 0.0 && *r.tolerance < 1.0))
       throw InputError("--tolerance " + text::shortest(*r.tolerance) + ": expected a relative accuracy in (0, 1)");
-    s.tolerance = *r.tolerance;
+    over.tolerance = *r.tolerance;
   }
   if (r.max_depth) {
     if (*r.max_depth < 0 || *r.max_depth > 8)
       throw InputError("--max-depth " + std::to_string(*r.max_depth) + ": expected an integer from 0 to 8");
-    s.max_depth = *r.max_depth;
+    over.max_depth = *r.max_depth;
   }
-  return s;
+  return settings_from_model(spec, over);
 }
 
 std::string ray_options_text(const RayOptions& r) {

@@ -136,11 +136,11 @@ py::dict solve(const std::filesystem::path& model, const Dirs& dirs, std::option
   {
     py::gil_scoped_release release;
     const Geometry geometry = load_geometry(model);
-    SolverSettings settings = settings_from_model(geometry.spec);
-    if (pixel) settings.pixel = *pixel * geometry.spec.unit_scale;  // as `facetray solve --pixel`: model units
-    if (tolerance) settings.tolerance = *tolerance;
-    if (max_depth) settings.max_depth = *max_depth;
-    const Solver solver(geometry, settings);
+    RayOverrides over;  // as `facetray solve --pixel --tolerance --max-depth`; the pixel in model units
+    if (pixel) over.pixel = *pixel * geometry.spec.unit_scale;
+    over.tolerance = tolerance;
+    over.max_depth = max_depth;
+    const Solver solver(geometry, settings_from_model(geometry.spec, over));
     for (size_t k = 0; k < v.n; ++k) results[k] = solver.solve(d[k]);
   }
   py::array_t<double> sf = vectors(v), st = vectors(v), df = vectors(v), dt = vectors(v), errors = vectors(v, 4);

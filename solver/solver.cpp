@@ -26,11 +26,16 @@ struct Solver::DragTables {
   std::vector<SideGroup> groups;
 };
 
-SolverSettings settings_from_model(const ModelSpec& spec) {
+SolverSettings settings_from_model(const ModelSpec& spec, const RayOverrides& over) {
   SolverSettings s;
-  if (spec.rays.pixel) s.pixel = *spec.rays.pixel;
-  if (spec.rays.tolerance) s.tolerance = *spec.rays.tolerance;
-  if (spec.rays.max_depth) s.max_depth = *spec.rays.max_depth;
+  const std::optional<double> pixel = over.pixel ? over.pixel : spec.rays.pixel;
+  const std::optional<double> tolerance = over.tolerance ? over.tolerance : spec.rays.tolerance;
+  if (pixel) s.pixel = *pixel;
+  // A pixel alone is a fixed pixel; nothing at all is an accuracy target, so every direction meets it.
+  if (tolerance) s.tolerance = *tolerance;
+  else if (!pixel) s.tolerance = kDefaultTolerance;
+  const std::optional<int> depth = over.max_depth ? over.max_depth : spec.rays.max_depth;
+  if (depth) s.max_depth = *depth;
   return s;
 }
 
@@ -85,9 +90,9 @@ DirectionResult Solver::solve(const Eigen::Vector3d& dir_in) const {
   in.parallel = settings_.parallel;
   in.seed = settings_.seed;
   const double R = scene_->radius();
-  // With a tolerance, `pixel` (or R/32) is where the search starts; without one it is the pixel used.
+  // With a tolerance, `pixel` (or R/64) is where the search starts; without one it is the pixel used.
   const bool by_tolerance = settings_.tolerance > 0.0;
-  in.pixel = settings_.pixel > 0.0 ? settings_.pixel : (by_tolerance ? R / 32.0 : R / 128.0);
+  in.pixel = settings_.pixel > 0.0 ? settings_.pixel : (by_tolerance ? R / 64.0 : R / 128.0);
 
   RayPassResult pass;
   uint64_t rays = 0;

@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "geometry/geometry.hpp"
@@ -19,7 +20,7 @@ struct MaterialBasis {
 };
 
 struct SolverSettings {
-  double pixel = 0.0;       // m; 0 = the default: R/128, or R/32 as the start of a tolerance search
+  double pixel = 0.0;       // m; 0 = R/128, or R/64 as the start of a tolerance search
   double tolerance = 0.0;   // target relative error of |F|; 0 = pixel size alone decides
   int max_depth = 2;        // adaptive levels: a pixel on an edge is split 2x2 up to this many times
   bool adaptive = true;
@@ -44,8 +45,19 @@ struct DirectionResult {
   std::vector<MaterialBasis> basis;               // per material, when SolverSettings::basis
 };
 
-// Solver settings from the model's [rays] table, with library defaults for anything unset.
-SolverSettings settings_from_model(const ModelSpec& spec);
+// The accuracy a model gets when neither it nor the command line sets a pixel or a tolerance: a fixed pixel
+// cannot promise any one direction's accuracy on a real CAD mesh (docs/solver.md, "Accuracy settings").
+inline constexpr double kDefaultTolerance = 3e-3;
+
+// What the command line or a Python call sets over the model's [rays] table (pixel in metres).
+struct RayOverrides {
+  std::optional<double> pixel, tolerance;
+  std::optional<int> max_depth;
+};
+
+// Solver settings from the model's [rays] table and any overrides: a pixel with no tolerance anywhere is a fixed
+// pixel; with one it is where the search starts; neither gives kDefaultTolerance from R/64.
+SolverSettings settings_from_model(const ModelSpec& spec, const RayOverrides& overrides = {});
 
 class Solver {
  public:

@@ -18,7 +18,8 @@ struct Key {
 };
 struct KeyHash {
   size_t operator()(const Key& k) const {
-    return size_t(k.a * 73856093LL) ^ size_t(k.b * 19349663LL) ^ size_t(k.c * 83492791LL) ^ size_t(k.d * 2654435761LL);
+    return size_t(uint64_t(k.a) * 73856093ULL ^ uint64_t(k.b) * 19349663ULL ^ uint64_t(k.c) * 83492791ULL ^
+                  uint64_t(k.d) * 2654435761ULL);  // unsigned: wraps, never overflows
   }
 };
 
@@ -128,7 +129,11 @@ CoincidenceReport find_coincident_faces(const Geometry& g) {
 
   std::vector<uint32_t> shell_count;
   const std::vector<uint32_t> shell = shells_of(g, shell_count);
-  std::vector<double> covered(n, 0.0), covered_by_other_shell(n, 0.0);
+  std::vector<double> covered(n, 0.0);
+  // Coverage of a triangle by each other shell apart: two copies of one half must not make a whole.
+  std::vector<uint64_t> shell_base(g.components.size() + 1, 0);
+  for (size_t c = 0; c < g.components.size(); ++c) shell_base[c + 1] = shell_base[c] + shell_count[c];
+  std::unordered_map<uint64_t, double> by_shell;  // (triangle << 32 | other shell) -> overlap area
 
   for (auto& [root, members] : clusters) {
     if (members.size() < 2) continue;
@@ -165,7 +170,11 @@ CoincidenceReport find_coincident_faces(const Geometry& g) {
         const Flat& b = flat[j];
         if (b.y1 <= a.y0 || a.y1 <= b.y0) continue;
         const double cosang = g.normal[a.t].dot(g.normal[b.t]);
-        if (std::abs(cosang) < cos_tol || std::abs(cd[a.t] - cd[b.t]) > dist_tol) continue;
+        if (std::abs(cosang) < cos_tol) continue;
+        bool in_plane = true;  // b's corners on a's plane: an offset compared at the origin would scale with |x|
+        for (uint32_t v : g.triangles[b.t])
+          in_plane = in_plane && std::abs(g.normal[a.t].dot(g.vertices[v] - g.vertices[g.triangles[a.t][0]])) <= dist_tol;
+        if (!in_plane) continue;
         const double area = overlap_area(a.p, b.p);
         if (!(area > 1e-6 * std::min(g.area[a.t], g.area[b.t]))) continue;  // sharing an edge is no overlap
         ++out.pairs;
@@ -179,13 +188,20 @@ CoincidenceReport find_coincident_faces(const Geometry& g) {
         if (cb != ca) count(out.components[cb]);  // a pair inside one component counts once there
         for (uint32_t t : {a.t, b.t}) {
           covered[t] += area;
-          if (ca != cb || shell[a.t] != shell[b.t]) covered_by_other_shell[t] += area;
+          const uint32_t other = t == a.t ? b.t : a.t;
+          const uint64_t other_shell = shell_base[g.component[other]] + shell[other];
+          if (other_shell != shell_base[g.component[t]] + shell[t]) by_shell[uint64_t(t) << 32 | other_shell] += area;
         }
       }
       active.push_back(i);
     }
   }
 
+  std::vector<double> covered_by_other_shell(n, 0.0);  // by the one other shell that covers it most
+  for (const auto& [key, area] : by_shell) {
+    double& c = covered_by_other_shell[key >> 32];
+    c = std::max(c, area);
+  }
   std::vector<std::unordered_map<uint32_t, std::pair<double, double>>> shell_area(g.components.size());
   for (uint32_t t = 0; t < n; ++t) {
     const uint32_t c = g.component[t];

@@ -9,10 +9,10 @@
 
 namespace facetray {
 
-// Two faces are coplanar when their normals differ by less than this (rad) up to sign, and their planes by
-// less than kCoincidentRelativeDistance times the model's bounding-box diagonal; the solver's ray layers use
-// 1e-6 of the bounding radius.
-inline constexpr double kCoincidentAngle = 1e-5;
+// Two faces are coplanar when their normals differ by less than this (rad) up to sign, and every corner of one
+// lies within kCoincidentRelativeDistance times the model's bounding-box diagonal of the other's plane; the
+// solver's ray layers use 1e-6 of the bounding radius. Duplicated CAD faces agree to float round-off (~1e-7).
+inline constexpr double kCoincidentAngle = 1e-6;
 inline constexpr double kCoincidentRelativeDistance = 1e-6;
 
 struct ComponentCoincidence {
@@ -21,7 +21,7 @@ struct ComponentCoincidence {
   uint64_t opposed_pairs = 0;      // of those, back to back (normals opposite: a zero-thickness double wall)
   double coincident_area = 0.0;    // m^2 of this component's faces covered by another face (overlap, capped)
   uint32_t shells = 0;             // edge-connected pieces
-  uint32_t duplicated_shells = 0;  // shells whose area is >= 99 % covered by faces of other shells
+  uint32_t duplicated_shells = 0;  // shells whose area is >= 99 % covered, face by face, by one other shell
 };
 
 struct CoincidenceReport {

@@ -43,8 +43,8 @@ Frame make_frame(const Scene& scene, const Eigen::Vector3d& dir, double pixel, u
   f.n = std::max(1, int(std::ceil(2.0 * f.radius / pixel)));
   f.tiles_x = (f.n + kTile - 1) / kTile;
   f.half = 0.5 * f.n * pixel;
-  // Float t has ~2.4e-7 R of round-off at the launch distance (2R..4R): distinct faces in one plane land within this.
-  f.layer_t = 1e-6 * f.radius;
+  // Float t has ~2.4e-7 (R + |centre|) of round-off at the launch distance: coincident faces land within this.
+  f.layer_t = 1e-6 * (f.radius + scene.centre().norm());
   uint64_t dbits[3];
   for (int i = 0; i < 3; ++i) std::memcpy(&dbits[i], &f.dir[i], sizeof(double));
   f.seed = mix(seed ^ mix(dbits[0] ^ mix(dbits[1] ^ mix(dbits[2]))));
@@ -77,6 +77,24 @@ void set_ray(RTCRayHit16& rh, int l, const Eigen::Vector3d& origin, const Eigen:
   rh.ray.flags[l] = 0;
   rh.hit.geomID[l] = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0][l] = RTC_INVALID_GEOMETRY_ID;
+}
+
+void cast_all_hits(RTCScene scene, const Frame& f, const Cell* cells, int count, bool jitter, RayHits* hits,
+                   Eigen::Vector3d* origin) {
+  alignas(64) int valid[16];
+  alignas(64) RTCRayHit16 rh;
+  for (int l = 0; l < 16; ++l) {
+    valid[l] = l < count ? -1 : 0;
+    origin[l] = l < count ? cell_origin(f, cells[l], jitter) : f.origin0;
+    set_ray(rh, l, origin[l], f.dir, float(f.tfar));
+    hits[l].h.clear();
+  }
+  CollectContext cc;
+  rtcInitIntersectContext(&cc.ctx);
+  cc.ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  cc.ctx.filter = collect_hits;
+  cc.hits = hits;
+  rtcIntersect16(valid, scene, &cc.ctx, &rh);
 }
 
 }  // namespace facetray::rays

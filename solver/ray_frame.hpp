@@ -77,6 +77,11 @@ Eigen::Vector3d cell_origin(const Frame& f, const Cell& c, bool jitter);
 // Lane l of a packet: a ray from origin along -dir up to tfar (inactive lanes still get sane values).
 void set_ray(RTCRayHit16& rh, int l, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, float tfar);
 
+// Casts up to 16 cells as one coherent packet with every hit collected: hits[l] is cleared and filled, and
+// origin[l] gets lane l's ray origin (jittered from the cell's key, or its centre).
+void cast_all_hits(RTCScene scene, const Frame& f, const Cell* cells, int count, bool jitter, RayHits* hits,
+                   Eigen::Vector3d* origin);
+
 // Phase-1 packets of one tile: 4x4 pixels each, those outside the disc left out. fn(cells, idx, count) with
 // idx the pixel index j*n+i of each cell.
 template <class Fn>

@@ -66,6 +66,8 @@ struct Evaluator {
       if (end - begin > 1)
         std::sort(h.begin() + begin, h.begin() + end, [](auto& a, auto& b) { return a.prim < b.prim; });
       for (size_t i = begin; i < end; ++i) {
+        // Embree may report one triangle twice (it can sit in two BVH leaves): one triangle, one crossing.
+        if (i > begin && h[i].prim == h[i - 1].prim) continue;
         const uint32_t prim = h[i].prim;
         const Eigen::Vector3d& nw = g.normal[prim];
         const double c = nw.dot(f.dir);
@@ -104,23 +106,10 @@ struct Evaluator {
 // `deepest` keeps the most hits any one ray had.
 void cast_cells(RTCScene scene, const Frame& f, const Evaluator& eval, bool jitter, const Cell* cells, int count,
                 uint64_t* sig, double* vals, uint32_t& deepest) {
-  alignas(64) int valid[16];
-  alignas(64) RTCRayHit16 rh;
   // Per thread, reused: a hit list keeps its capacity, so deep stacks do not allocate per packet.
   thread_local std::array<RayHits, 16> hits;
   std::array<Eigen::Vector3d, 16> origin;
-  for (int l = 0; l < 16; ++l) {
-    valid[l] = l < count ? -1 : 0;
-    origin[l] = l < count ? rays::cell_origin(f, cells[l], jitter) : f.origin0;
-    rays::set_ray(rh, l, origin[l], f.dir, float(f.tfar));
-    hits[l].h.clear();
-  }
-  rays::CollectContext cc;
-  rtcInitIntersectContext(&cc.ctx);
-  cc.ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  cc.ctx.filter = rays::collect_hits;
-  cc.hits = hits.data();
-  rtcIntersect16(valid, scene, &cc.ctx, &rh);
+  rays::cast_all_hits(scene, f, cells, count, jitter, hits.data(), origin.data());
   for (int l = 0; l < count; ++l) {
     deepest = std::max(deepest, uint32_t(hits[l].h.size()));
     sig[l] = eval(hits[l], origin[l], vals + size_t(l) * eval.k);

@@ -16,11 +16,6 @@
 
 namespace facetray {
 
-// The reported error is this many standard deviations of the boundary-cell model (ray_pass.cpp). The model sees
-// only edges that samples straddle; 4 rather than 3 covers what it misses (sub-pixel features) in >= 99 % of the
-// cases bench_accuracy measures against the independent reference (docs/solver.md, "Error estimate").
-constexpr double kErrorSigmas = 4.0;
-
 struct Solver::DragTables {
   physics::DragEnvironment env;
   std::vector<SideGroup> groups;
@@ -31,7 +26,7 @@ SolverSettings settings_from_model(const ModelSpec& spec, const RayOverrides& ov
   const std::optional<double> pixel = over.pixel ? over.pixel : spec.rays.pixel;
   const std::optional<double> tolerance = over.tolerance ? over.tolerance : spec.rays.tolerance;
   if (pixel) s.pixel = *pixel;
-  // A pixel alone is a fixed pixel; nothing at all is an accuracy target, so every direction meets it.
+  // A pixel alone is a fixed pixel; nothing at all is an accuracy target, which each direction meets or reports.
   if (tolerance) s.tolerance = *tolerance;
   else if (!pixel) s.tolerance = kDefaultTolerance;
   const std::optional<int> depth = over.max_depth ? over.max_depth : spec.rays.max_depth;

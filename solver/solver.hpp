@@ -19,6 +19,8 @@ struct MaterialBasis {
   Wrench absorb, specular, diffuse, drag;
 };
 
+// The library's own defaults are a fixed pixel (R/128, depth 2); settings_from_model gives a model without a
+// [rays] table the default tolerance instead, as `facetray solve` and `build` do.
 struct SolverSettings {
   double pixel = 0.0;       // m; 0 = R/128, or R/64 as the start of a tolerance search
   double tolerance = 0.0;   // target relative error of |F|; 0 = pixel size alone decides
@@ -48,6 +50,11 @@ struct DirectionResult {
 // The accuracy a model gets when neither it nor the command line sets a pixel or a tolerance: a fixed pixel
 // cannot promise any one direction's accuracy on a real CAD mesh (docs/solver.md, "Accuracy settings").
 inline constexpr double kDefaultTolerance = 3e-3;
+
+// The reported error is this many standard deviations of the boundary-cell model (ray_pass.cpp). The model sees
+// only edges that samples straddle; 4 rather than 3 covers what it misses (sub-pixel features) in >= 99 % of the
+// cases bench_accuracy measures against the independent reference (docs/solver.md, "Error estimate").
+inline constexpr double kErrorSigmas = 4.0;
 
 // What the command line or a Python call sets over the model's [rays] table (pixel in metres).
 struct RayOverrides {

@@ -33,20 +33,10 @@ StackSurvey survey_stacks(const Scene& scene, const std::vector<Eigen::Vector3d>
       std::vector<uint32_t> per(g.components.size(), 0), deepest_comp(g.components.size(), 0);
       uint32_t deepest = 0;
       uint64_t rays = 0;
-      alignas(64) int valid[16];
-      alignas(64) RTCRayHit16 rh;
       std::array<rays::RayHits, 16> hits;
+      std::array<Eigen::Vector3d, 16> origin;
       rays::for_each_packet(f, t, [&](const rays::Cell* cells, const int*, int count) {
-        for (int l = 0; l < 16; ++l) {
-          valid[l] = l < count ? -1 : 0;
-          rays::set_ray(rh, l, l < count ? rays::cell_origin(f, cells[l], false) : f.origin0, f.dir, float(f.tfar));
-          hits[l].h.clear();
-        }
-        rays::CollectContext cc;
-        rtcInitIntersectContext(&cc.ctx);
-        cc.ctx.filter = rays::collect_hits;
-        cc.hits = hits.data();
-        rtcIntersect16(valid, scene.get(), &cc.ctx, &rh);
+        rays::cast_all_hits(scene.get(), f, cells, count, false, hits.data(), origin.data());
         rays += count;
         for (int l = 0; l < count; ++l) {
           deepest = std::max(deepest, uint32_t(hits[l].h.size()));

@@ -106,15 +106,20 @@ ref::DragStream stream_of(const Geometry& g) {
 }
 
 // Time at `target` mean force error along a cost curve (log-log between the bracketing points of its Pareto
-// front, sorted by time); NaN where the curve does not reach the target.
-double time_at(std::vector<std::pair<double, double>> pts, double target) {  // (seconds, error)
+// front, sorted by time); NaN where the curve does not reach the target. `bound` is set when even the cheapest
+// point beats the target: its time is then only an upper bound.
+double time_at(std::vector<std::pair<double, double>> pts, double target, bool& bound) {  // (seconds, error)
   std::sort(pts.begin(), pts.end());
   std::vector<std::pair<double, double>> front;
   for (const auto& p : pts)
     if (front.empty() || p.second < front.back().second) front.push_back(p);
+  bound = false;
   for (size_t i = 0; i < front.size(); ++i) {
     if (front[i].second > target) continue;
-    if (i == 0) return front[0].first;  // the cheapest point is already better than the target
+    if (i == 0) {
+      bound = true;
+      return front[0].first;
+    }
     const auto [t0, e0] = front[i - 1];
     const auto [t1, e1] = front[i];
     const double u = std::log(target / e0) / std::log(e1 / e0);
@@ -210,7 +215,7 @@ int main(int argc, char** argv) {
                             {"own_force_error_mean", own.mean()}, {"own_force_error_max", own.max()}}}};
 
       std::vector<Row> rows;
-      for (double div : {64.0, 128.0, 256.0, 512.0, 1024.0, 2048.0, 4096.0}) {
+      for (double div : {32.0, 64.0, 128.0, 256.0, 512.0, 1024.0, 2048.0, 4096.0}) {
         Row r{"classic", "R/" + fmt(div, 0)};
         for (size_t i = 0; i < dirs.size(); ++i) {
           const ref::FirstHitResult a = array.trace(dirs[i], Rs / div, stream);
@@ -229,7 +234,7 @@ int main(int argc, char** argv) {
       ladder.push_back({(own_rays ? "model [rays]" : "default") +
                             (model.tolerance > 0 ? " (tolerance " + sci(model.tolerance, 0) + ")" : std::string()),
                         model});
-      for (double div : {32.0, 64.0, 128.0, 256.0, 512.0}) {
+      for (double div : {16.0, 32.0, 64.0, 128.0, 256.0, 512.0}) {
         SolverSettings s;
         s.pixel = Rs / div;
         ladder.push_back({"R/" + fmt(div, 0) + " depth 2", s});
@@ -301,13 +306,17 @@ int main(int argc, char** argv) {
       jm["estimate_default"] = model_copy.to_json()["estimate"];
       jm["estimate_all_settings"] = all.to_json()["estimate"];
       for (double target : {1e-2, 1e-3, 1e-4}) {
-        const double tc = time_at(classic_curve, target), tf = time_at(facetray_curve, target);
+        bool bc = false, bf = false;
+        const double tc = time_at(classic_curve, target, bc), tf = time_at(facetray_curve, target, bf);
         const bool fine_enough = own.mean() < 0.1 * target;
-        ratio.add({name, sci(target, 0), std::isnan(tc) ? "not reached" : fmt(tc * 1e3, 2),
-                   std::isnan(tf) ? "not reached" : fmt(tf * 1e3, 2),
-                   std::isnan(tc) || std::isnan(tf) ? "-" : fmt(tf / tc, 2),
+        // An upper bound on a time makes the ratio a bound the other way: <= for facetray's, >= for classic's.
+        const std::string mark = bc && bf ? "~" : bf ? "<= " : bc ? ">= " : "";
+        ratio.add({name, sci(target, 0), std::isnan(tc) ? "not reached" : (bc ? "<= " : "") + fmt(tc * 1e3, 2),
+                   std::isnan(tf) ? "not reached" : (bf ? "<= " : "") + fmt(tf * 1e3, 2),
+                   std::isnan(tc) || std::isnan(tf) ? "-" : mark + fmt(tf / tc, 2),
                    sci(own.mean()) + (fine_enough ? "" : " (not 10x finer)")});
         jm["ratio"].push_back({{"target", target}, {"classic_seconds", tc}, {"facetray_seconds", tf},
+                               {"classic_is_upper_bound", bc}, {"facetray_is_upper_bound", bf},
                                {"facetray_over_classic", tf / tc}, {"truth_10x_finer", fine_enough}});
       }
       if (name == "lro") jm["grid_10deg"] = grid_check(name, g, array, stream, R, grid);

@@ -16,6 +16,7 @@
 #include <stdexcept>
 
 #include "geometry/sample.hpp"
+#include "tables/text_io.hpp"
 
 namespace facetray::bench {
 
@@ -81,13 +82,7 @@ fs::path lro_model(const fs::path& work) {
     if (std::string(name) == "SA") t << "back_material = \"kapton\"\n";
     t << "\n";
   }
-  const fs::path tmp = dir / (".lro.toml.tmp-" + std::to_string(getpid()));
-  {
-    std::ofstream f(tmp);
-    f << t.str();
-    if (!f) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  fs::rename(tmp, model);
+  text::write_atomically(model, [&](std::ostream& out) { out << t.str(); });
   return model;
 }
 
@@ -101,13 +96,7 @@ fs::path aquarius_model(const fs::path& work) {
   t << "name = \"aquarius\"\nunits = \"m\"\n\n[materials.mli]\nspecular = 0.25\ndiffuse = 0.35\n\n"
     << "[[components]]\nname = \"aquarius\"\nmesh = \""
     << (fs::path(FACETRAY_BENCH_DATA) / "aquarius" / "Aquarius_A.glb").string() << "\"\nmaterial = \"mli\"\n";
-  const fs::path tmp = dir / (".aquarius.toml.tmp-" + std::to_string(getpid()));
-  {
-    std::ofstream f(tmp);
-    f << t.str();
-    if (!f) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  fs::rename(tmp, model);
+  text::write_atomically(model, [&](std::ostream& out) { out << t.str(); });
   return model;
 }
 

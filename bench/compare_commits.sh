@@ -55,7 +55,7 @@ import json, os, sys
 tmp, rounds, base, head, out = sys.argv[1], int(sys.argv[2]), sys.argv[3], sys.argv[4], sys.argv[5]
 runs = {s: [json.load(open(os.path.join(tmp, f"{s}-{r}.json"))) for r in range(1, rounds + 1)] for s in ("base", "head")}
 rows = []
-print(f"solver time per direction set, best of {rounds} alternating runs x 3 rounds each (R/128, depth 2)")
+print(f"time for 12 directions, best of {rounds} alternating runs x 3 rounds each (R/128; uniform = depth 0, adaptive = depth 2)")
 print(f"{'model':12} {'layout':7} {'variant':16} {'base s':>9} {'head s':>9} {'head/base':>10}")
 for model in runs["head"][0]["models"]:
     for li, layout in enumerate(("table", "solve")):

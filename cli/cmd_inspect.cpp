@@ -35,11 +35,14 @@ struct Survey {
   StackSurvey stacks;
 };
 
-Survey survey(const Geometry& g) {
+Survey survey(const Geometry& g, bool rays) {
   Survey s;
   s.coincident = find_coincident_faces(g);
-  const Scene scene(g);
-  s.stacks = survey_stacks(scene, cube_directions(), scene.radius() / 256.0);
+  s.stacks.component_deepest.assign(g.components.size(), 0);
+  if (rays) {
+    const Scene scene(g);
+    s.stacks = survey_stacks(scene, cube_directions(), scene.radius() / 256.0);
+  }
   return s;
 }
 
@@ -137,9 +140,9 @@ void print_text(const Geometry& g, const Survey& sv) {
   }
 }
 
-void run_inspect(const std::string& path, bool json) {
+void run_inspect(const std::string& path, bool json, bool rays) {
   const Geometry g = load_geometry(path);  // InputError propagates: main() prints it and exits 2
-  const Survey sv = survey(g);
+  const Survey sv = survey(g, rays);
   if (json) std::cout << inspect_json(g, sv).dump(2) << "\n";
   else print_text(g, sv);
 }
@@ -148,9 +151,12 @@ const Command kInspect("inspect", "Describe a model or mesh: triangles, area, bb
                        [](CLI::App& sub) {
                          auto path = std::make_shared<std::string>();
                          auto json = std::make_shared<bool>(false);
+                         auto no_rays = std::make_shared<bool>(false);
                          sub.add_option("model", *path, "Model file (.toml) or a bare mesh file")->required();
                          sub.add_flag("--json", *json, "Print JSON");
-                         sub.callback([path, json] { run_inspect(*path, *json); });
+                         sub.add_flag("--no-rays", *no_rays,
+                                      "Skip the surface-stack ray survey (no BVH is built; stack depths read 0)");
+                         sub.callback([path, json, no_rays] { run_inspect(*path, *json, !*no_rays); });
                        });
 
 }  // namespace

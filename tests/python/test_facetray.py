@@ -231,6 +231,8 @@ def test_solve_equals_cli_solve():
     np.testing.assert_array_equal(out["rays"], [x["rays"] for x in res])
     errors = [[x["error"][k] for k in ("srp_force", "srp_torque", "drag_force", "drag_torque")] for x in res]
     np.testing.assert_allclose(out["errors"], errors, rtol=1e-12, atol=1e-15)
+    np.testing.assert_array_equal(out["deepest_stack"], [x["deepest_stack"] for x in res])
+    np.testing.assert_array_equal(out["tolerance_met"], [x["tolerance_met"] for x in res])
     with pytest.raises(facetray.InputError, match=r"dirs\[1\]"):
         facetray.solve(model, [[1, 0, 0], [0, 0, 0]])
 

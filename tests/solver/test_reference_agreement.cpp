@@ -1,7 +1,7 @@
 // The solver at its default settings against the independent reference (bench/reference: a first-hit pixel
 // array that shares no code with solver/, here with stratified jitter at R/1024), on the real meshes the project
 // ships and on the sample spacecraft, over 16 Fibonacci directions. Bounds (issue "Correct on real CAD meshes"):
-// mean |error| <= 0.2 % and worst <= 0.5 %, lit area against the reference's lit cross-section, forces relative
+// mean |error| <= 0.2 % and worst <= 0.5 %, lit area against the reference's silhouette, forces relative
 // to |F| and torques relative to |F| R. The reference's own error at R/1024, measured as the spread of two jitter
 // seeds, is printed with each mesh; it is about 1e-4, well below these bounds. bench_accuracy has the full runs.
 #include <gtest/gtest.h>
@@ -113,14 +113,21 @@ void agree(const std::string& mesh) {
     double R = 0;
     for (const auto& v : g.vertices) R = std::max(R, (v - g.spec.reference_point).norm());
     Errors e;
-    double own = 0;  // the reference's own force error, largest over directions
+    double own = 0;  // the reference's own error, largest over directions and vectors (two seeds, flat plate)
     for (const Vector3d& d : fibonacci(16)) {
       const DirectionResult r = solver.solve(d);
       const ref::FirstHitResult a = array.trace(d, pixel, stream(law), true, 1);
-      const ref::FirstHitResult b = array.trace(d, pixel, stream(law), true, 2);
-      own = std::max(own, (a.srp.force - b.srp.force).norm() / a.srp.force.norm() / std::sqrt(2.0));
-      EXPECT_LT(own, 5e-4) << "the reference at R/1024 must be well below the 2e-3 it judges";
-      e.lit.push_back(std::abs(r.lit_area - a.lit) / a.lit);
+      if (law == "flat_plate") {
+        const ref::FirstHitResult b = array.trace(d, pixel, stream(law), true, 2);
+        const double F = a.srp.force.norm();
+        for (const double x : {(a.srp.force - b.srp.force).norm() / F, (a.srp.torque - b.srp.torque).norm() / (F * R),
+                               std::abs(a.silhouette - b.silhouette) / a.silhouette})
+          own = std::max(own, x / std::sqrt(2.0));
+        EXPECT_LT(own, 2e-4) << "the reference must be 10x finer than the 2e-3 mean bound it judges";
+        // Rays stopped first by the back of a one-sided face (float ties on coincident opposite faces) are rare.
+        EXPECT_LT(a.unexposed, 1e-3 * a.silhouette) << mesh << " " << d.transpose();
+      }
+      e.lit.push_back(std::abs(r.lit_area - a.silhouette) / a.silhouette);
       e.srp_f.push_back((r.srp.force - a.srp.force).norm() / a.srp.force.norm());
       e.srp_t.push_back((r.srp.torque - a.srp.torque).norm() / (a.srp.force.norm() * R));
       e.drag_f.push_back((r.drag.force - a.drag.force).norm() / a.drag.force.norm());
@@ -128,7 +135,8 @@ void agree(const std::string& mesh) {
       // An opaque body: what the rays hit can never exceed the silhouette.
       EXPECT_LE(r.lit_area, a.silhouette * (1 + 5e-3)) << mesh << " " << d.transpose();
     }
-    std::cout << mesh << ", drag " << law << " (reference R/1024 jittered, own SRP force error <= " << own << "):\n";
+    std::cout << mesh << ", drag " << law << " (reference R/1024 jittered"
+              << (law == "flat_plate" ? ", own error <= " + std::to_string(own) : std::string()) << "):\n";
     if (law == "flat_plate") {
       check(mesh + " lit area", e.lit);
       check(mesh + " SRP force", e.srp_f);

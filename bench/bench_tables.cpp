@@ -232,7 +232,7 @@ int main(int argc, char** argv) {
     builds.print("Table builds, SRP + drag (dirs = unique directions solved; 1 deg = " +
                  std::to_string(kOneDegreeNodes) + " nodes, " + std::to_string(kOneDegreeUnique) +
                  " unique; 1 deg s (CPU) = scene build + CPU time per direction x directions / " +
-                 std::to_string(cores) + " cores; errors = solver's 3-sigma estimate / |F| over all nodes)");
+                 std::to_string(cores) + " cores; errors = solver's reported (4-sigma) estimate / |F| over all nodes)");
     scaling.print("Table-build scaling (efficiency = speed-up / threads; CPU efficiency = CPU time per direction at "
                   "1 thread / at N threads, which ignores time spent waiting for a core)");
     write_json(o.json, result);

@@ -114,7 +114,7 @@ void print_text(const Geometry& g, const Survey& sv) {
             << "checks      " << g.open_edges << " open edges, " << g.nonmanifold_edges
             << " non-manifold edges, orientation " << g.orientation << "\n"
             << "coincident  " << sv.coincident.pairs << " overlapping coplanar face pairs\n"
-            << "stacks      up to " << sv.stacks.deepest << " surfaces along one ray (26 directions, pixel "
+            << "stacks      up to " << sv.stacks.deepest << " hits along one ray (26 directions, pixel "
             << sv.stacks.pixel << " m), first seen along " << vec_text(sv.stacks.deepest_dir) << "\n";
   if (!g.units_warning.empty()) std::cout << "units check " << g.units_warning << "\n";
   std::cout << "\ncomponents  " << std::left << std::setw(20) << "name" << std::right << std::setw(10)

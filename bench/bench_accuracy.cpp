@@ -169,6 +169,37 @@ json grid_check(const std::string& name, const Geometry& g, const ref::FirstHitA
   return j;
 }
 
+// The model at its default settings with its [drag] table replaced by each other law the reference has, against
+// the jittered reference at R/2048 (one seed): drag force and torque errors, 16 directions.
+json drag_laws(const std::string& name, const Geometry& g, const ref::FirstHitArray& array,
+               const std::vector<Vector3d>& dirs, double R, TextTable& table) {
+  json out;
+  for (const std::string law : {"newton", "sentman"}) {
+    Geometry gl = g;
+    gl.spec.drag = DragSpec{};
+    gl.spec.drag.model = law;
+    if (law == "sentman") gl.spec.drag.speed_ratio = 7.0, gl.spec.drag.temperature = 1000.0;  // LEO, 7.5 km/s
+    const Solver solver(gl, settings_from_model(gl.spec));
+    const ref::DragStream stream = stream_of(gl);
+    Stat f, t, own;
+    for (const Vector3d& d : dirs) {
+      const DirectionResult r = solver.solve(d);
+      const ref::FirstHitResult a = array.trace(d, array.radius() / 2048, stream, true, 1);
+      const double F = a.drag.force.norm();
+      f.x.push_back((r.drag.force - a.drag.force).norm() / F);
+      t.x.push_back((r.drag.torque - a.drag.torque).norm() / (F * R));
+    }
+    const ref::FirstHitResult a = array.trace(dirs[0], array.radius() / 2048, stream, true, 1);
+    const ref::FirstHitResult b = array.trace(dirs[0], array.radius() / 2048, stream, true, 2);
+    own.x.push_back((a.drag.force - b.drag.force).norm() / a.drag.force.norm() / std::sqrt(2.0));
+    table.add({name, law, sci(f.mean()), sci(f.max()), sci(t.mean()), sci(t.max()), sci(own.max())});
+    out[law] = {{"drag_force_rel_mean", f.mean()}, {"drag_force_rel_max", f.max()},
+                {"drag_torque_rel_mean", t.mean()}, {"drag_torque_rel_max", t.max()},
+                {"reference", "jittered R/2048, one seed"}, {"reference_own_force_error", own.max()}};
+  }
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -186,6 +217,7 @@ int main(int argc, char** argv) {
     TextTable ratio({"model", "target", "classic ms/dir", "facetray ms/dir", "facetray / classic",
                      "truth's own error"});
     TextTable cover({"model", "cases", "covered", "coverage", "median est/true", "skipped (truth too coarse)"});
+    TextTable laws({"model", "drag law", "drag F mean", "drag F max", "drag T mean", "drag T max", "ref own"});
     TextTable grid({"model", "directions", "lit mean", "lit max", "srp F mean", "srp F max", "srp T mean",
                     "srp T max", "drag F mean", "drag F max", "drag T mean", "drag T max", "ref own"});
     for (const std::string& name : names) {
@@ -320,6 +352,7 @@ int main(int argc, char** argv) {
                                {"facetray_over_classic", tf / tc}, {"truth_10x_finer", fine_enough}});
       }
       if (name == "lro") jm["grid_10deg"] = grid_check(name, g, array, stream, R, grid);
+      jm["drag_laws"] = drag_laws(name, g, array, dirs, R, laws);
       result["models"][name] = jm;
     }
     t.print("Accuracy per cost against " + result["truth"].get<std::string>() + ", " + std::to_string(dirs.size()) +
@@ -327,6 +360,8 @@ int main(int argc, char** argv) {
             "error bounds the true error");
     ratio.print("facetray / classic first-hit pixel array: time per direction at equal mean true force error");
     cover.print("Error estimate coverage (cases = direction x {srp F, srp T, drag F, drag T})");
+    laws.print("Other drag laws at the default settings against the jittered reference at R/2048 (Sentman: s = 7, "
+               "T = 1000 K; its lee sides as the whole-area sum the model defines)");
     grid.print("A 10 deg grid at the model's default settings against the jittered reference at R/1024 (ref own = "
                "its own SRP force error, from two seeds)");
     write_json(o.json, result);

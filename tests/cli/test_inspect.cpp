@@ -176,10 +176,23 @@ TEST_F(InspectCli, RealMeshesReportTheirStacks) {
   EXPECT_GT(ja["stack_survey"]["deepest_stack"].get<int>(), 16);
   EXPECT_GT(ja["coincident_pairs"].get<int>(), 0);
   EXPECT_GT(ja["components"][0]["duplicated_shells"].get<int>(), 0);
-  const Output l = facetray::test::run_facetray("inspect --json '" + std::string(FACETRAY_TEST_DATA) +
-                                                "/lro/SA.obj'");
+  // LRO as its three parts: each part's survey and checks, the model's the maximum and the sums of its parts.
+  std::string toml = "name = \"lro\"\nunits = \"m\"\n[materials.m]\nspecular = 0.1\ndiffuse = 0.5\n";
+  for (const char* part : {"bus", "SA", "HGA"})
+    toml += std::string("[[components]]\nname = \"") + part + "\"\nmesh = \"" + FACETRAY_TEST_DATA + "/lro/" + part +
+            ".obj\"\nmaterial = \"m\"\n";
+  const Output l = facetray::test::run_facetray("inspect --json '" + write("lro.toml", toml).string() + "'");
   ASSERT_EQ(l.status, 0) << l.err;
   const auto jl = nlohmann::json::parse(l.out);
-  EXPECT_GE(jl["stack_survey"]["deepest_stack"].get<int>(), 2);  // a two-sided array: front and back at least
-  EXPECT_EQ(jl["components"][0]["open_edges"].get<int>(), jl["open_edges"].get<int>());
+  ASSERT_EQ(jl["components"].size(), 3u);
+  int deepest = 0, open_edges = 0, pairs = 0;
+  for (const auto& c : jl["components"]) {
+    EXPECT_GE(c["deepest_stack"].get<int>(), 2) << c["name"];  // open parts: a ray meets both faces of a panel
+    deepest = std::max(deepest, c["deepest_stack"].get<int>());
+    open_edges += c["open_edges"].get<int>();
+    pairs += c["coincident_pairs"].get<int>();
+  }
+  EXPECT_GE(jl["stack_survey"]["deepest_stack"].get<int>(), deepest);
+  EXPECT_EQ(open_edges, jl["open_edges"].get<int>());
+  EXPECT_GE(pairs, jl["coincident_pairs"].get<int>());  // a pair across two parts is counted in both
 }

@@ -48,7 +48,7 @@ void print_text(const DirectionResult& r) {
             << "  drag  force/q  " << v(r.drag.force) << " m^2   torque/q " << v(r.drag.torque) << " m^3"
             << "   (error " << std::setprecision(3) << r.err_drag_force << " m^2)\n"
             << "  lit area " << std::setprecision(6) << r.lit_area << " m^2, " << r.rays << " rays, up to "
-            << r.deepest_stack << " surfaces along one ray\n";
+            << r.deepest_stack << " hits along one ray\n";
 }
 
 void run(const SolveOptions& o) {

@@ -17,8 +17,8 @@
 
 #include "bench/common.hpp"
 #include "bench/reference/first_hit_array.hpp"
-#include "solver/facet_laws.hpp"
 #include "solver/solver.hpp"
+#include "solver/table_builder.hpp"
 
 using namespace facetray;
 using namespace facetray::bench;
@@ -95,14 +95,16 @@ struct Row {
   }
 };
 
+// The reference's free stream, read from the model's [drag] table itself: the truth takes nothing from the
+// solver's drag set-up (physics::resolve_drag), so an error there cannot hide in both.
 ref::DragStream stream_of(const Geometry& g) {
-  const physics::DragEnvironment env = physics::resolve_drag(g.spec.drag, g.spec.file.string());
-  switch (env.model) {
-    case physics::DragModel::flat_plate: return {ref::DragLaw::flat_plate};
-    case physics::DragModel::newton: return {ref::DragLaw::newton};
-    case physics::DragModel::sentman: return {ref::DragLaw::sentman, env.speed_ratio, env.temperature};
-    default: throw std::invalid_argument("bench_accuracy: the reference has flat_plate, newton and sentman only");
-  }
+  const DragSpec& d = g.spec.drag;
+  if (d.model == "flat_plate") return {ref::DragLaw::flat_plate};
+  if (d.model == "newton") return {ref::DragLaw::newton};
+  if (d.model == "sentman" && d.speed_ratio && d.temperature)
+    return {ref::DragLaw::sentman, *d.speed_ratio, *d.temperature};
+  throw std::invalid_argument("bench_accuracy: the reference takes flat_plate, newton, or sentman with speed_ratio "
+                              "and temperature; the model has [drag] model = '" + d.model + "'");
 }
 
 // Time at `target` mean force error along a cost curve (log-log between the bracketing points of its Pareto
@@ -128,14 +130,13 @@ double time_at(std::vector<std::pair<double, double>> pts, double target, bool& 
   return std::nan("");
 }
 
-// The unique directions of an az x el grid with `step` degrees (the poles once, +180 as -180).
+// The unique directions of an az x el grid, as a table build solves them.
 std::vector<Vector3d> grid_directions(double step) {
-  std::vector<Vector3d> d = {Vector3d::UnitZ(), -Vector3d::UnitZ()};
-  for (double el = -90 + step; el < 90 - 1e-9; el += step)
-    for (double az = -180; az < 180 - 1e-9; az += step) {
-      const double a = az * M_PI / 180, e = el * M_PI / 180;
-      d.emplace_back(std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), std::sin(e));
-    }
+  Grid grid;
+  grid.az_step_deg = grid.el_step_deg = step;
+  const GridNodes nodes(grid);
+  std::vector<Vector3d> d;
+  for (size_t u = 0; u < nodes.unique_count(); ++u) d.push_back(nodes.direction(u));
   return d;
 }
 

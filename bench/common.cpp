@@ -64,12 +64,17 @@ fs::path sample_model(int64_t triangles, const fs::path& work) {
   return write_sample(dir, SampleOptions{triangles}, true);
 }
 
+// WORK/NAME/NAME.toml holding `toml`, written atomically.
+fs::path write_model(const fs::path& work, const std::string& name, const std::string& toml) {
+  fs::create_directories(work / name);
+  const fs::path model = work / name / (name + ".toml");
+  text::write_atomically(model, [&](std::ostream& out) { out << toml; });
+  return model;
+}
+
 // LRO as one model: the three pyRTX meshes share one frame already, so no component is moved.
 fs::path lro_model(const fs::path& work) {
   const fs::path data = FACETRAY_BENCH_DATA;
-  const fs::path dir = work / "lro";
-  const fs::path model = dir / "lro.toml";
-  fs::create_directories(dir);
   std::ostringstream t;
   t << "name = \"lro\"\nunits = \"m\"\n\n"
     << "[materials.mli]\nspecular = 0.10\ndiffuse = 0.50\n\n"
@@ -82,22 +87,17 @@ fs::path lro_model(const fs::path& work) {
     if (std::string(name) == "SA") t << "back_material = \"kapton\"\n";
     t << "\n";
   }
-  text::write_atomically(model, [&](std::ostream& out) { out << t.str(); });
-  return model;
+  return write_model(work, "lro", t.str());
 }
 
 // Aquarius as one component of a specular and diffuse MLI-like material (the Draco glTF carries no optics), the
 // same model tests/solver/test_reference_agreement.cpp checks.
 fs::path aquarius_model(const fs::path& work) {
-  const fs::path dir = work / "aquarius";
-  const fs::path model = dir / "aquarius.toml";
-  fs::create_directories(dir);
   std::ostringstream t;
   t << "name = \"aquarius\"\nunits = \"m\"\n\n[materials.mli]\nspecular = 0.25\ndiffuse = 0.35\n\n"
     << "[[components]]\nname = \"aquarius\"\nmesh = \""
     << (fs::path(FACETRAY_BENCH_DATA) / "aquarius" / "Aquarius_A.glb").string() << "\"\nmaterial = \"mli\"\n";
-  text::write_atomically(model, [&](std::ostream& out) { out << t.str(); });
-  return model;
+  return write_model(work, "aquarius", t.str());
 }
 
 }  // namespace

@@ -21,21 +21,23 @@ RawResult tile(RTCScene scene, const rays::Frame& f, bool jitter, RawMode mode, 
   alignas(64) int valid[16];
   alignas(64) RTCRayHit16 rh;
   thread_local std::array<rays::RayHits, 16> hits;  // as the solver: hit lists keep their capacity
+  std::array<Eigen::Vector3d, 16> origin;
   rays::for_each_packet(f, t, [&](const rays::Cell* cells, const int*, int count) {
+    out.rays += count;
+    if (mode == RawMode::all_hits) {  // the solver's own packet caster: same rays, same filter, nothing after
+      rays::cast_all_hits(scene, f, cells, count, jitter, hits.data(), origin.data());
+      for (int l = 0; l < count; ++l) out.hits += hits[l].h.size();
+      return;
+    }
     for (int l = 0; l < 16; ++l) {
       valid[l] = l < count ? -1 : 0;
       rays::set_ray(rh, l, l < count ? rays::cell_origin(f, cells[l], jitter) : f.origin0, f.dir, float(f.tfar));
-      hits[l].h.clear();
     }
-    rays::CollectContext cc;
-    rtcInitIntersectContext(&cc.ctx);
-    cc.ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-    cc.hits = hits.data();
-    if (mode == RawMode::all_hits) cc.ctx.filter = rays::collect_hits;
-    rtcIntersect16(valid, scene, &cc.ctx, &rh);
-    out.rays += count;
-    for (int l = 0; l < count; ++l)
-      out.hits += mode == RawMode::all_hits ? uint64_t(hits[l].h.size()) : uint64_t(rh.hit.geomID[l] != RTC_INVALID_GEOMETRY_ID);
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    rtcIntersect16(valid, scene, &ctx, &rh);
+    for (int l = 0; l < count; ++l) out.hits += rh.hit.geomID[l] != RTC_INVALID_GEOMETRY_ID;
   });
   return out;
 }

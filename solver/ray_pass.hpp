@@ -17,7 +17,7 @@ namespace facetray {
 struct RayPassResult {
   std::vector<double> correction;  // Accumulator layout: to be subtracted from the unshadowed sum
   uint64_t rays = 0;
-  uint32_t deepest_stack = 0;      // most surfaces one ray crossed (every hit is kept, however many)
+  uint32_t deepest_stack = 0;      // most hits one ray collected (every hit is kept, however many)
   double var_srp_force = 0, var_srp_torque = 0, var_drag_force = 0, var_drag_torque = 0;  // error variances
 };
 

@@ -39,7 +39,7 @@ struct DirectionResult {
   Wrench drag;                                    // per unit dynamic pressure q
   double lit_area = 0.0;                          // m^2, cross-section perpendicular to dir that the rays hit
   uint64_t rays = 0;
-  uint32_t deepest_stack = 0;                     // most surfaces one ray crossed (all are kept, none dropped)
+  uint32_t deepest_stack = 0;                     // most hits one ray collected (all are kept, none dropped)
   bool tolerance_met = true;                      // false: a tolerance was set and the finest pixel allowed
                                                   // (R/4096 or the memory budget) still estimates more error
   double err_srp_force = 0.0, err_srp_torque = 0.0;    // estimated absolute error (m^2, m^3)

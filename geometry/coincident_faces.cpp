@@ -178,6 +178,7 @@ CoincidenceReport find_coincident_faces(const Geometry& g) {
         const double area = overlap_area(a.p, b.p);
         if (!(area > 1e-6 * std::min(g.area[a.t], g.area[b.t]))) continue;  // sharing an edge is no overlap
         ++out.pairs;
+        out.pair_list.push_back({std::min(a.t, b.t), std::max(a.t, b.t)});
         const uint32_t ca = g.component[a.t], cb = g.component[b.t];
         auto count = [&](ComponentCoincidence& r) {
           ++r.coincident_pairs;

@@ -3,6 +3,7 @@
 // them (duplicated shells, a panel and its cover, a face exported twice). The solver lights one face of such a
 // stack (docs/solver.md); `facetray inspect` reports where they are (docs/geometry.md, "Coincident faces").
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "geometry/geometry.hpp"
@@ -27,6 +28,7 @@ struct ComponentCoincidence {
 struct CoincidenceReport {
   std::vector<ComponentCoincidence> components;  // as Geometry::components
   uint64_t pairs = 0;                            // every overlapping pair once
+  std::vector<std::pair<uint32_t, uint32_t>> pair_list;  // those pairs, triangle indices (lower first)
 };
 
 // Exact in the plane: overlap areas by polygon clipping, so faces that only share an edge never count.

@@ -4,10 +4,15 @@
 // absorber's SRP force is exactly -lit_area * S.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <set>
 #include <sstream>
 
+#include "geometry/coincident_faces.hpp"
 #include "geometry/geometry.hpp"
+#include "geometry/scene.hpp"
+#include "solver/ray_frame.hpp"
 #include "solver/solver.hpp"
 #include "solver_fixtures.hpp"
 
@@ -159,4 +164,36 @@ TEST(StacksAndCoincident, ClosedBoxInsideClosedBoxIsDark) {
     EXPECT_LE((r.srp.force + lit * S).norm(), r.err_srp_force) << S.transpose();
     EXPECT_LT((r.srp.force + r.lit_area * S).norm(), 1e-9) << S.transpose();
   }
+}
+
+// The coincident-face finder (geometry, plane hashing and clipping) against rays on the real Aquarius mesh: two
+// distinct triangles that one ray meets at the same distance, both away from their edges and with parallel
+// normals, overlap there, so every such pair must be among the pairs the finder reports. Two methods that share
+// nothing but the mesh.
+TEST(StacksAndCoincident, AquariusCoincidentPairsSeenByRaysAreFound) {
+  const Geometry g = load_geometry(std::filesystem::path(FACETRAY_TEST_DATA) / "aquarius" / "Aquarius_A.glb");
+  const CoincidenceReport report = find_coincident_faces(g);
+  const std::set<std::pair<uint32_t, uint32_t>> found(report.pair_list.begin(), report.pair_list.end());
+  EXPECT_EQ(found.size(), report.pairs);
+  const Scene scene(g);
+  std::set<std::pair<uint32_t, uint32_t>> seen;
+  for (const Vector3d d : {Vector3d(0, 0, 1), Vector3d(1, 0, 0), Vector3d(0.3, -0.5, 0.81).normalized()}) {
+    const rays::Frame f = rays::make_frame(scene, d, scene.radius() / 256, 0);
+    std::array<rays::RayHits, 16> hits;
+    std::array<Vector3d, 16> origin;
+    for (size_t t = 0; t < size_t(f.tiles_x) * f.tiles_x; ++t)
+      rays::for_each_packet(f, t, [&](const rays::Cell* cells, const int*, int count) {
+        rays::cast_all_hits(scene.get(), f, cells, count, false, hits.data(), origin.data());
+        for (int l = 0; l < count; ++l)
+          for (const auto& a : hits[l].h)
+            for (const auto& b : hits[l].h)
+              if (a.prim < b.prim && !a.edge && !b.edge && std::abs(double(a.t) - double(b.t)) < 1e-7 * f.radius &&
+                  std::abs(g.normal[a.prim].dot(g.normal[b.prim])) > 1.0 - 1e-13)
+                seen.insert({a.prim, b.prim});
+      });
+  }
+  EXPECT_GT(seen.size(), 100u) << "the rays must meet Aquarius's duplicated faces for this test to mean anything";
+  size_t missing = 0;
+  for (const auto& p : seen) missing += !found.count(p);
+  EXPECT_EQ(missing, 0u) << "of " << seen.size() << " coincident pairs the rays met";
 }

@@ -22,7 +22,7 @@ RawResult tile(RTCScene scene, const rays::Frame& f, bool jitter, RawMode mode, 
   alignas(64) RTCRayHit16 rh;
   thread_local std::array<rays::RayHits, 16> hits;  // as the solver: hit lists keep their capacity
   std::array<Eigen::Vector3d, 16> origin;
-  rays::for_each_packet(f, t, [&](const rays::Cell* cells, const int*, int count) {
+  rays::for_each_packet(f, t, nullptr, [&](const rays::Cell* cells, const int*, int count) {
     out.rays += count;
     if (mode == RawMode::all_hits) {  // the solver's own packet caster: same rays, same filter, nothing after
       rays::cast_all_hits(scene, f, cells, count, jitter, hits.data(), origin.data());

@@ -4,6 +4,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <tuple>
@@ -67,7 +68,8 @@ void add_side(double* acc, bool basis, const Eigen::Vector3d& dir, const Eigen::
 }
 
 void sum_groups(const std::vector<SideGroup>& groups, const std::vector<Material>& materials, bool basis,
-                const physics::DragEnvironment& env, const Eigen::Vector3d& dir, bool parallel, double* out) {
+                const physics::DragEnvironment& env, const Eigen::Vector3d& dir, bool parallel, double* out,
+                bool lee_only) {
   const int k = Accumulator::size(basis, materials.size());
   constexpr size_t kChunk = 2048;  // fixed chunks, summed in chunk order: same bits for any thread count
   const size_t chunks = (groups.size() + kChunk - 1) / kChunk;
@@ -79,6 +81,7 @@ void sum_groups(const std::vector<SideGroup>& groups, const std::vector<Material
       const SideGroup& s = groups[i];
       const double c = s.normal.dot(dir);
       if (c <= 0.0 && !env.acts_on_lee_side()) continue;
+      if (lee_only && c > 0.0) continue;
       // Torque about the reference: sum_i (r_i - ref) x F_i = (moment / area) x F for a uniform law on the group.
       add_side(acc, basis, dir, s.normal, c, s.area, s.moment / s.area, materials[s.material], s.material, env, 1.0);
     }
@@ -90,6 +93,28 @@ void sum_groups(const std::vector<SideGroup>& groups, const std::vector<Material
   }
   for (size_t c = 0; c < chunks; ++c)
     for (int j = 0; j < k; ++j) out[j] += partial[c * k + j];
+}
+
+FacingArea::FacingArea(const std::vector<SideGroup>& groups) {
+  std::map<int, Eigen::Vector3d> bins;
+  for (const SideGroup& s : groups) {
+    int axis;
+    const double m = s.normal.cwiseAbs().maxCoeff(&axis);
+    if (!(m > 0.0)) continue;
+    const int a = (axis + 1) % 3, b = (axis + 2) % 3;
+    const int qa = std::clamp(int((s.normal[a] / m + 1.0) * 8.0), 0, 15);
+    const int qb = std::clamp(int((s.normal[b] / m + 1.0) * 8.0), 0, 15);
+    const int key = ((axis * 2 + (s.normal[axis] < 0 ? 1 : 0)) * 16 + qa) * 16 + qb;
+    auto [it, inserted] = bins.emplace(key, Eigen::Vector3d::Zero());
+    it->second += s.area * s.normal;
+  }
+  for (const auto& [key, v] : bins) bins_.push_back(v);
+}
+
+double FacingArea::operator()(const Eigen::Vector3d& dir) const {
+  double a = 0.0;
+  for (const Eigen::Vector3d& v : bins_) a += std::max(0.0, v.dot(dir));
+  return a;
 }
 
 }  // namespace facetray

@@ -41,7 +41,21 @@ void add_side(double* acc, bool basis, const Eigen::Vector3d& dir, const Eigen::
               const physics::DragEnvironment& env, double sign);
 
 // Exact unshadowed sum over all groups for one direction, in a fixed order (deterministic for any threads).
+// lee_only: only the sides facing away from dir (c <= 0), which a thermal drag model loads and no ray meets.
 void sum_groups(const std::vector<SideGroup>& groups, const std::vector<Material>& materials, bool basis,
-                const physics::DragEnvironment& env, const Eigen::Vector3d& dir, bool parallel, double* out);
+                const physics::DragEnvironment& env, const Eigen::Vector3d& dir, bool parallel, double* out,
+                bool lee_only = false);
+
+// The projected area of every exposed side facing dir, sum A max(n . dir, 0), to within a few per cent: area
+// vectors binned by normal (cube map, 16 x 16 per face), so a direction costs 1,536 dot products, not one per
+// group. Only for choosing a ray method; never part of a result.
+class FacingArea {
+ public:
+  explicit FacingArea(const std::vector<SideGroup>& groups);
+  double operator()(const Eigen::Vector3d& dir) const;
+
+ private:
+  std::vector<Eigen::Vector3d> bins_;  // sum of A n over the groups in each non-empty bin
+};
 
 }  // namespace facetray

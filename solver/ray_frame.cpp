@@ -19,6 +19,24 @@ void collect_hits(const RTCFilterFunctionNArguments* args) {
   }
 }
 
+void collect_first_layer(const RTCFilterFunctionNArguments* args) {
+  auto* cc = reinterpret_cast<LayerContext*>(args->context);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] != -1) continue;
+    const unsigned id = RTCRayN_id(args->ray, args->N, i);
+    const float t = RTCRayN_tfar(args->ray, args->N, i);  // the candidate's distance while the filter runs
+    float& nearest = cc->nearest[id];
+    if (t <= nearest + cc->layer) {
+      const float u = RTCHitN_u(args->hit, args->N, i), v = RTCHitN_v(args->hit, args->N, i);
+      const bool edge = std::min({u, v, 1.0f - u - v}) < kEdgeBarycentric;
+      cc->hits[id].h.push_back({t, RTCHitN_primID(args->hit, args->N, i), edge});
+      nearest = std::min(nearest, t);
+    }
+    // Accepted, with the far end one layer behind the nearest hit: only that layer's faces are still reported.
+    RTCRayN_tfar(args->ray, args->N, i) = nearest + cc->layer;
+  }
+}
+
 uint64_t mix(uint64_t x) {
   x += 0x9e3779b97f4a7c15ULL;
   x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
@@ -94,6 +112,26 @@ void cast_all_hits(RTCScene scene, const Frame& f, const Cell* cells, int count,
   cc.ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   cc.ctx.filter = collect_hits;
   cc.hits = hits;
+  rtcIntersect16(valid, scene, &cc.ctx, &rh);
+}
+
+void cast_first_layer(RTCScene scene, const Frame& f, const Cell* cells, int count, bool jitter, RayHits* hits,
+                      Eigen::Vector3d* origin) {
+  alignas(64) int valid[16];
+  alignas(64) RTCRayHit16 rh;
+  LayerContext cc;
+  for (int l = 0; l < 16; ++l) {
+    valid[l] = l < count ? -1 : 0;
+    origin[l] = l < count ? cell_origin(f, cells[l], jitter) : f.origin0;
+    set_ray(rh, l, origin[l], f.dir, float(f.tfar));
+    hits[l].h.clear();
+    cc.nearest[l] = float(f.tfar);
+  }
+  rtcInitIntersectContext(&cc.ctx);
+  cc.ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  cc.ctx.filter = collect_first_layer;
+  cc.hits = hits;
+  cc.layer = float(f.layer_t) * 1.001f;  // a little over: float rounding never drops a face of the layer
   rtcIntersect16(valid, scene, &cc.ctx, &rh);
 }
 

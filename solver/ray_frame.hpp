@@ -41,6 +41,18 @@ struct CollectContext {
 // Context filter: records every hit and rejects it, so traversal goes on to the far end of the ray.
 void collect_hits(const RTCFilterFunctionNArguments* args);
 
+// For a first-hit pass: the hits of the first surface layer only. The filter keeps the nearest t seen and accepts
+// each hit with tfar moved to that t + layer, which Embree 3 honours ("intersection filters may modify tfar",
+// kernels/geometry/intersector_epilog.h), so traversal ends one layer behind the nearest surface, and every face
+// of that layer (coincident faces: CAD duplicates) is reported whatever order the BVH visits them in.
+struct LayerContext {
+  RTCIntersectContext ctx;
+  RayHits* hits;
+  float layer;
+  float nearest[16];
+};
+void collect_first_layer(const RTCFilterFunctionNArguments* args);
+
 uint64_t mix(uint64_t x);                  // splitmix64 finaliser: decorrelates per-cell jitter seeds
 inline double unit_random(uint64_t h) { return double(h >> 11) * (1.0 / 9007199254740992.0); }
 
@@ -82,15 +94,22 @@ void set_ray(RTCRayHit16& rh, int l, const Eigen::Vector3d& origin, const Eigen:
 void cast_all_hits(RTCScene scene, const Frame& f, const Cell* cells, int count, bool jitter, RayHits* hits,
                    Eigen::Vector3d* origin);
 
-// Phase-1 packets of one tile: 4x4 pixels each, those outside the disc left out. fn(cells, idx, count) with
-// idx the pixel index j*n+i of each cell.
+// As cast_all_hits, but each ray stops one layer behind its first hit: hits[l] holds that first layer (and
+// possibly nearer-first candidates met earlier, which the caller drops by t).
+void cast_first_layer(RTCScene scene, const Frame& f, const Cell* cells, int count, bool jitter, RayHits* hits,
+                      Eigen::Vector3d* origin);
+
+// Phase-1 packets of one tile: 4x4 pixels each, those outside the disc left out, and those whose byte in `mask`
+// (Footprint::mask, one per packet; nullptr = none) is 0. fn(cells, idx, count) with idx the pixel index j*n+i
+// of each cell.
 template <class Fn>
-void for_each_packet(const Frame& f, size_t tile, Fn&& fn) {
+void for_each_packet(const Frame& f, size_t tile, const uint8_t* mask, Fn&& fn) {
   const int n = f.n, ti = int(tile % size_t(f.tiles_x)) * kTile, tj = int(tile / size_t(f.tiles_x)) * kTile;
   Cell cells[16];
   int idx[16];
   for (int bj = tj; bj < std::min(n, tj + kTile); bj += 4)
     for (int bi = ti; bi < std::min(n, ti + kTile); bi += 4) {
+      if (mask && !mask[size_t(bj / 4) * size_t((n + 3) / 4) + size_t(bi / 4)]) continue;
       int count = 0;
       for (int j = bj; j < std::min(n, bj + 4); ++j)
         for (int i = bi; i < std::min(n, bi + 4); ++i) {

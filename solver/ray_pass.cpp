@@ -1,6 +1,6 @@
-// The pixel-array ray pass: coherent 16-ray packets over a fixed tiling, every hit along each ray collected by a
-// context filter so that shadowed exposed sides are known exactly to the pixel, and adaptive refinement of the
-// pixels where that shadow pattern changes.
+// The pixel-array ray pass: coherent 16-ray packets over a fixed tiling (packets outside the model's footprint
+// left out), the hits each method needs collected by a context filter (every hit along the ray, or the first
+// surface layer), and adaptive refinement of the pixels where the pattern of what the rays meet changes.
 #include "solver/ray_pass.hpp"
 
 #include <embree3/rtcore.h>
@@ -15,6 +15,7 @@
 #include <mutex>
 
 #include "solver/exposed_sides.hpp"
+#include "solver/footprint.hpp"
 #include "solver/ray_frame.hpp"
 
 namespace facetray {
@@ -92,6 +93,39 @@ struct Evaluator {
     return sig;
   }
 
+  // The first-hit method's ray: the first layer only (hits farther than a layer behind the nearest were met before
+  // it, in traversal order, and are dropped). Its lit face is the one the rules above light; the ray's values are
+  // that face's laws per unit projected area. Signature 0: a miss; kBlocked: stopped by a side that takes no light.
+  static constexpr uint64_t kBlocked = 2;
+  uint64_t first_hit(RayHits& r, const Eigen::Vector3d& origin, double* vals) const {
+    auto& h = r.h;
+    if (h.empty()) return 0;
+    float nearest = h[0].t;
+    for (const auto& x : h) nearest = std::min(nearest, x.t);
+    int lit = -1;
+    bool front = true;
+    for (size_t i = 0; i < h.size(); ++i) {
+      if (!(double(h[i].t) - double(nearest) < f.layer_t)) continue;
+      const uint32_t prim = h[i].prim;
+      if (lit >= 0 && prim >= h[size_t(lit)].prim) continue;  // model order decides between coincident faces
+      const double c = g.normal[prim].dot(f.dir);
+      const bool fr = c > 0.0;
+      if (c == 0.0 || !(fr ? front_exposed(g, prim) : back_exposed(g, prim))) continue;
+      lit = int(i);
+      front = fr;
+    }
+    std::fill(vals, vals + k, 0.0);
+    if (lit < 0) return kBlocked;
+    const uint32_t prim = h[size_t(lit)].prim;
+    const Eigen::Vector3d& nw = g.normal[prim];
+    const Eigen::Vector3d n = front ? nw : Eigen::Vector3d(-nw);
+    const uint16_t mat = front ? g.front_material[prim] : g.back_material[prim];
+    const double cs = std::max(std::abs(nw.dot(f.dir)), 1e-6);  // grazing: cap 1/c as the correction does
+    const Eigen::Vector3d arm = origin - double(h[size_t(lit)].t) * f.dir - g.spec.reference_point;
+    add_side(vals, basis, f.dir, n, cs, 1.0 / cs, arm, g.spec.materials[mat], mat, env, 1.0);
+    return mix((uint64_t(g.component[prim]) << 40) ^ (uint64_t(mat) << 24) ^ normal_bucket(n)) | 1;
+  }
+
   // An edge hit whose layer already holds an edge hit of the same component and side: the same crossing.
   bool merged_with_earlier(const std::vector<rays::HitRecord>& h, size_t begin, size_t i, bool front) const {
     for (size_t j = begin; j < i; ++j)
@@ -104,11 +138,19 @@ struct Evaluator {
 
 // Casts up to 16 cells as one coherent packet; fills one signature per cell, and k values where it is nonzero.
 // `deepest` keeps the most hits any one ray had.
-void cast_cells(RTCScene scene, const Frame& f, const Evaluator& eval, bool jitter, const Cell* cells, int count,
-                uint64_t* sig, double* vals, uint32_t& deepest) {
+void cast_cells(RTCScene scene, const Frame& f, const Evaluator& eval, RayMethod method, bool jitter,
+                const Cell* cells, int count, uint64_t* sig, double* vals, uint32_t& deepest) {
   // Per thread, reused: a hit list keeps its capacity, so deep stacks do not allocate per packet.
   thread_local std::array<RayHits, 16> hits;
   std::array<Eigen::Vector3d, 16> origin;
+  if (method == RayMethod::first_hit) {
+    rays::cast_first_layer(scene, f, cells, count, jitter, hits.data(), origin.data());
+    for (int l = 0; l < count; ++l) {
+      deepest = std::max(deepest, uint32_t(hits[l].h.size()));
+      sig[l] = eval.first_hit(hits[l], origin[l], vals + size_t(l) * eval.k);
+    }
+    return;
+  }
   rays::cast_all_hits(scene, f, cells, count, jitter, hits.data(), origin.data());
   for (int l = 0; l < count; ++l) {
     deepest = std::max(deepest, uint32_t(hits[l].h.size()));
@@ -132,6 +174,21 @@ void add_boundary_error(RayPassResult& r, double area, const double* a, const do
   r.var_drag_torque += sq(jump(Accumulator::kDragT));
 }
 
+// One tile's results between and after the two phases.
+struct TileOut {
+  std::vector<double> vals;  // k values of each phase-1 pixel with a nonzero signature, in slot order
+  std::vector<double> acc;
+  RayPassResult err;
+  uint64_t rays = 0;
+  uint32_t deepest = 0;
+  void reset() {
+    vals.clear();
+    err = {};
+    rays = 0;
+    deepest = 0;
+  }
+};
+
 // Per-direction pixel arrays, reused across directions: allocating and faulting in fresh pages each time costs
 // more than the rays at fine pixels (docs/performance.md, F3). Not thread_local: nested TBB may run a second
 // ray pass on the same thread.
@@ -139,7 +196,13 @@ struct PixelArrays {
   std::vector<uint64_t> sig;
   std::vector<uint32_t> slot;  // where sig != 0: index of the pixel's values in its tile's list (never cleared)
   std::vector<uint8_t> cast;
-  size_t bytes() const { return sig.capacity() * 8 + slot.capacity() * 4 + cast.capacity(); }
+  std::vector<uint8_t> packets;  // Footprint::mask
+  std::vector<TileOut> tiles;     // kept too: each tile's value list keeps its capacity
+  size_t bytes() const {
+    size_t b = sig.capacity() * 8 + slot.capacity() * 4 + cast.capacity() + packets.capacity();
+    for (const TileOut& t : tiles) b += t.vals.capacity() * 8 + sizeof(TileOut);
+    return b;
+  }
 };
 
 class PixelPool {
@@ -188,27 +251,28 @@ RayPassResult ray_pass(const RayPassInput& in) {
   std::vector<uint64_t>& sig = arrays->sig;
   std::vector<uint32_t>& slot = arrays->slot;
   std::vector<uint8_t>& cast = arrays->cast;
+  const uint8_t* mask = nullptr;
+  if (in.footprint) {
+    in.footprint->mask(f, arrays->packets);
+    mask = arrays->packets.data();
+  }
   sig.assign(size_t(n) * n, 0);
   cast.assign(size_t(n) * n, 0);
   slot.resize(size_t(n) * n);
   const std::vector<double> zeros(k, 0.0);
   const double p = in.pixel;
 
-  struct TileOut {
-    std::vector<double> vals;  // k values of each phase-1 pixel with a nonzero signature, in slot order
-    std::vector<double> acc;
-    RayPassResult err;
-    uint64_t rays = 0;
-    uint32_t deepest = 0;
-  };
-  std::vector<TileOut> out(tiles);
+  std::vector<TileOut>& out = arrays->tiles;
+  out.resize(tiles);
+  for (TileOut& o : out) o.reset();
 
   // Phase 1: one ray per pixel, in 4x4 pixel packets.
   auto phase1 = [&](size_t t) {
     uint64_t s[16];
-    std::vector<double> v(16 * size_t(k));
-    rays::for_each_packet(f, t, [&](const Cell* cells, const int* idx, int count) {
-      cast_cells(scene.get(), f, eval, in.jitter, cells, count, s, v.data(), out[t].deepest);
+    thread_local std::vector<double> v;
+    v.resize(16 * size_t(k));
+    rays::for_each_packet(f, t, mask, [&](const Cell* cells, const int* idx, int count) {
+      cast_cells(scene.get(), f, eval, in.method, in.jitter, cells, count, s, v.data(), out[t].deepest);
       out[t].rays += count;
       for (int l = 0; l < count; ++l) {
         sig[idx[l]] = s[l];
@@ -234,11 +298,29 @@ RayPassResult ray_pass(const RayPassInput& in) {
   auto phase2 = [&](size_t t) {
     TileOut& o = out[t];
     o.acc.assign(k, 0.0);
+    // Every phase-1 value of the tile, in slot order (contiguous); a pixel that splits takes its own back below.
+    for (size_t at = 0; at < o.vals.size(); at += size_t(k))
+      for (int m = 0; m < k; ++m) o.acc[m] += o.vals[at + m];
+    for (int m = 0; m < k; ++m) o.acc[m] *= p * p;
+    // A tile that cast nothing lies outside the disc or the footprint: nothing there can be hit, so its pixels
+    // hold exact zeros and no edge (the edge of a neighbour's hit lies inside that neighbour).
+    if (o.rays == 0) return;
     const int ti = int(t % size_t(f.tiles_x)) * rays::kTile, tj = int(t / size_t(f.tiles_x)) * rays::kTile;
+    const size_t packets_x = size_t((n + 3) / 4);
     std::vector<Cell> level;
     for (int j = tj; j < std::min(n, tj + rays::kTile); ++j)
       for (int i = ti; i < std::min(n, ti + rays::kTile); ++i) {
         const size_t id = size_t(j) * n + i;
+        if (mask && !mask[size_t(j / 4) * packets_x + size_t(i / 4)]) continue;  // as an empty tile
+        const uint64_t s0 = sig[id];
+        if (i > 0 && j > 0 && i + 1 < n && j + 1 < n) {
+          // Fast path: inside a surface or empty space all eight neighbours agree, so no split and no edge.
+          const uint64_t *up = &sig[id - n], *mid = &sig[id], *dn = &sig[id + n];
+          if (up[-1] == s0 && up[0] == s0 && up[1] == s0 && mid[-1] == s0 && mid[1] == s0 && dn[-1] == s0 &&
+              dn[0] == s0 && dn[1] == s0) {
+            continue;  // its values are in the tile's sum already
+          }
+        }
         int other = -1, first = -1;
         bool split = false;
         for (int dj = -1; dj <= 1; ++dj)
@@ -251,18 +333,17 @@ RayPassResult ray_pass(const RayPassInput& in) {
             else if (sig[nb] != sig[first]) split = true;
           }
         if (split && in.max_depth > 0 && cast[id]) {
+          if (s0 != 0) {  // its sample only decided the split: the sub-cells replace it in the sum
+            const double* v = pixel_values(id);
+            for (int m = 0; m < k; ++m) o.acc[m] -= v[m] * p * p;
+          }
           const Cell c = rays::pixel_cell(f, i, j);
           for (int q = 0; q < 4; ++q)
             level.push_back({c.x + (q & 1) * p / 2, c.y + (q >> 1) * p / 2, p / 2, c.key | uint64_t(q + 1),
                              in.max_depth == 1});
           continue;
         }
-        if (sig[id] == 0 && (other < 0 || sig[other] == 0)) continue;  // only exact zeros to add
-        const double* v = pixel_values(id);
-        if (sig[id] != 0)
-          for (int m = 0; m < k; ++m) o.acc[m] += v[m] * p * p;
-        if (other >= 0)
-          add_boundary_error(o.err, p * p, v, pixel_values(size_t(other)));
+        if (other >= 0) add_boundary_error(o.err, p * p, pixel_values(id), pixel_values(size_t(other)));
       }
     std::vector<uint64_t> s;
     std::vector<double> v;
@@ -271,8 +352,8 @@ RayPassResult ray_pass(const RayPassInput& in) {
       v.resize(level.size() * k);
       for (size_t c0 = 0; c0 < level.size(); c0 += 16) {
         const int count = int(std::min<size_t>(16, level.size() - c0));
-        cast_cells(scene.get(), f, eval, in.jitter, level.data() + c0, count, s.data() + c0, v.data() + c0 * k,
-                   o.deepest);
+        cast_cells(scene.get(), f, eval, in.method, in.jitter, level.data() + c0, count, s.data() + c0,
+                   v.data() + c0 * k, o.deepest);
         o.rays += count;
       }
       std::vector<Cell> next;
@@ -321,9 +402,9 @@ RayPassResult ray_pass(const RayPassInput& in) {
   pool().give(std::move(arrays));
 
   RayPassResult r;
-  r.correction.assign(k, 0.0);
+  r.sum.assign(k, 0.0);
   for (const TileOut& o : out) {  // fixed tile order: identical bits for any thread count
-    for (int m = 0; m < k; ++m) r.correction[m] += o.acc[m];
+    for (int m = 0; m < k; ++m) r.sum[m] += o.acc[m];
     r.rays += o.rays;
     r.deepest_stack = std::max(r.deepest_stack, o.deepest);
     r.var_srp_force += o.err.var_srp_force;

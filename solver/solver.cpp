@@ -1,9 +1,12 @@
-// Solver: the exact unshadowed facet sum, corrected for self-shadowing by one pixel-array ray pass per direction.
+// Solver: per direction, one of two ray methods (docs/solver.md, "Two ray methods"), chosen by what lies hidden.
 //
-// Why this split: for a surface nobody shadows, the facet laws summed over whole facets are exact, while any
-// pixel grid only approximates its silhouette. So the rays are asked only what they alone can answer: which
-// exposed surfaces lie behind the first one each ray meets. That correction is exact to the pixel, refined
-// where the shadow pattern changes, and vanishes identically for convex bodies.
+// exact_sum: for a surface nobody shadows, the facet laws summed over whole facets are exact, while any pixel grid
+// only approximates its silhouette. So the rays are asked only what they alone can answer: which exposed
+// surfaces lie behind the first one each ray meets. That correction vanishes identically for convex bodies.
+// first_hit: on a CAD assembly most exposed area is hidden (MLI layers, internal parts, doubled shells), so the
+// correction is most of the sum, its error grows with every hidden edge, and the all-hits walk costs twice a
+// first-hit one. Integrating the laws over the first surface met, as the classic pixel array does, is then
+// cheaper at equal error.
 #include "solver/solver.hpp"
 
 #include <algorithm>
@@ -11,6 +14,7 @@
 
 #include "geometry/scene.hpp"
 #include "solver/exposed_sides.hpp"
+#include "solver/footprint.hpp"
 #include "solver/ray_pass.hpp"
 #include "tables/input_error.hpp"
 
@@ -19,7 +23,23 @@ namespace facetray {
 struct Solver::DragTables {
   physics::DragEnvironment env;
   std::vector<SideGroup> groups;
+  std::unique_ptr<FacingArea> facing;
 };
+
+const char* to_string(SolverMethod m) {
+  switch (m) {
+    case SolverMethod::automatic: return "auto";
+    case SolverMethod::exact_sum: return "exact-sum";
+    case SolverMethod::first_hit: return "first-hit";
+  }
+  return "?";
+}
+
+std::optional<SolverMethod> solver_method_from_string(const std::string& name) {
+  for (SolverMethod m : {SolverMethod::automatic, SolverMethod::exact_sum, SolverMethod::first_hit})
+    if (name == to_string(m)) return m;
+  return std::nullopt;
+}
 
 SolverSettings settings_from_model(const ModelSpec& spec, const RayOverrides& over) {
   SolverSettings s;
@@ -31,6 +51,8 @@ SolverSettings settings_from_model(const ModelSpec& spec, const RayOverrides& ov
   else if (!pixel) s.tolerance = kDefaultTolerance;
   const std::optional<int> depth = over.max_depth ? over.max_depth : spec.rays.max_depth;
   if (depth) s.max_depth = *depth;
+  if (over.method) s.method = *over.method;
+  else if (spec.rays.method) s.method = solver_method_from_string(*spec.rays.method).value_or(SolverMethod::automatic);
   return s;
 }
 
@@ -48,6 +70,8 @@ Solver::Solver(const Geometry& geometry, SolverSettings settings)
   // The BVH build's temporary arrays peak higher than the groups; build it first so the two peaks never add.
   scene_ = std::make_unique<Scene>(geometry);
   drag_->groups = group_exposed_sides(geometry);
+  drag_->facing = std::make_unique<FacingArea>(drag_->groups);
+  footprint_ = std::make_unique<Footprint>(geometry);
   const int k = Accumulator::size(settings_.basis, geometry.spec.materials.size());
   if (settings_.pixel > 0.0 && double(ray_pass_bytes(scene_->radius(), settings_.pixel, k)) > settings_.max_pass_bytes)
     throw InputError("[rays] pixel: " + std::to_string(settings_.pixel) + " m on a model of radius " +
@@ -72,12 +96,10 @@ DirectionResult Solver::solve(const Eigen::Vector3d& dir_in) const {
   const auto& materials = geometry_.spec.materials;
   const int k = Accumulator::size(settings_.basis, materials.size());
 
-  std::vector<double> exact(k, 0.0);
-  sum_groups(drag_->groups, materials, settings_.basis, drag_->env, dir, settings_.parallel, exact.data());
-
   RayPassInput in;
   in.scene = scene_.get();
   in.env = &drag_->env;
+  in.footprint = footprint_.get();
   in.dir = dir;
   in.max_depth = settings_.max_depth;
   in.jitter = settings_.jitter;
@@ -92,25 +114,53 @@ DirectionResult Solver::solve(const Eigen::Vector3d& dir_in) const {
   RayPassResult pass;
   uint64_t rays = 0;
   uint32_t deepest = 0;
-  bool met = true;
-  for (;;) {
-    pass = ray_pass(in);
+  SolverMethod method = settings_.method;
+  bool have_pass = false;
+  if (method == SolverMethod::automatic) {
+    // A first-hit probe, at the first pixel or R/64 if that is coarser, measures the lit area; the facing sides'
+    // projected area says how much lies hidden behind it, which is what makes the correction costly.
+    RayPassInput probe = in;
+    probe.method = RayMethod::first_hit;
+    probe.pixel = std::max(in.pixel, R / 64.0);
+    probe.max_depth = std::min(in.max_depth, 1);
+    if (probe.pixel == in.pixel) probe.max_depth = in.max_depth;
+    pass = ray_pass(probe);
     rays += pass.rays;
     deepest = std::max(deepest, pass.deepest_stack);
+    const double lit = pass.sum[Accumulator::kLit], facing = (*drag_->facing)(dir);
+    method = facing <= (1.0 + settings_.hidden_fraction) * lit ? SolverMethod::exact_sum : SolverMethod::first_hit;
+    have_pass = method == SolverMethod::first_hit && probe.pixel == in.pixel && probe.max_depth == in.max_depth;
+  }
+  in.method = method == SolverMethod::first_hit ? RayMethod::first_hit : RayMethod::shadow_correction;
+  const double sign = method == SolverMethod::first_hit ? 1.0 : -1.0;
+
+  // exact_sum: the whole unshadowed sum, from which the pass subtracts. first_hit: only the lee sides a thermal
+  // drag model loads, which no ray meets (none for the other laws).
+  std::vector<double> base(k, 0.0);
+  if (method == SolverMethod::exact_sum || drag_->env.acts_on_lee_side())
+    sum_groups(drag_->groups, materials, settings_.basis, drag_->env, dir, settings_.parallel, base.data(),
+               method == SolverMethod::first_hit);
+
+  bool met = true;
+  std::vector<double> total(k);
+  for (;;) {
+    if (!have_pass) {
+      pass = ray_pass(in);
+      rays += pass.rays;
+      deepest = std::max(deepest, pass.deepest_stack);
+    }
+    have_pass = false;
+    for (int m = 0; m < k; ++m) total[m] = base[m] + sign * pass.sum[m];
     if (!by_tolerance) break;
     // Halve the pixel until the estimated error meets the target on both force sums (or pixels get absurd).
-    auto force = [&](int at, const std::vector<double>& v) {
-      return Eigen::Vector3d(v[at], v[at + 1], v[at + 2]);
-    };
-    std::vector<double> total(k);
-    for (int m = 0; m < k; ++m) total[m] = exact[m] - pass.correction[m];
-    const double fs = force(Accumulator::kSrpF, total).norm(), fd = force(Accumulator::kDragF, total).norm();
+    auto force = [&](int at) { return Eigen::Vector3d(total[at], total[at + 1], total[at + 2]); };
+    const double fs = force(Accumulator::kSrpF).norm(), fd = force(Accumulator::kDragF).norm();
     // A zero force has no relative error to meet (0/0 would be NaN and end the search unchecked).
     auto over = [&](double var, double f) { return f > 0.0 ? kErrorSigmas * std::sqrt(var) / (settings_.tolerance * f) : 0.0; };
     const double ratio = std::max(over(pass.var_srp_force, fs), over(pass.var_drag_force, fd));
     met = !(ratio > 1.0);
     if (met) break;
-    // The shadow error falls about as pixel^1.5 (docs/solver.md): jump near the pixel that meets the target,
+    // The boundary error falls about as pixel^1.5 (docs/solver.md): jump near the pixel that meets the target,
     // but never below R/4096 nor below what the memory budget allows; stop once there.
     const double next = std::max({in.pixel * std::clamp(0.85 * std::pow(ratio, -1.0 / 1.5), 0.125, 0.5),
                                   R / 4096.0, finest_pixel(R, k)});
@@ -120,8 +170,7 @@ DirectionResult Solver::solve(const Eigen::Vector3d& dir_in) const {
 
   DirectionResult r;
   r.dir = dir;
-  std::vector<double> total(k);
-  for (int m = 0; m < k; ++m) total[m] = exact[m] - pass.correction[m];
+  r.method = method;
   auto vec = [&](int at) { return Eigen::Vector3d(total[at], total[at + 1], total[at + 2]); };
   r.srp = {vec(Accumulator::kSrpF), vec(Accumulator::kSrpT)};
   r.drag = {vec(Accumulator::kDragF), vec(Accumulator::kDragT)};

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "geometry/geometry.hpp"
@@ -12,12 +13,22 @@
 namespace facetray {
 
 class Scene;
+class Footprint;
 
 // Per-material linear terms of the SRP and flat-plate drag laws (docs/physics.md, "basis"):
 //   F_srp = absorb + rho_s * specular + rho_d * diffuse,   F_drag = C_D * drag.
 struct MaterialBasis {
   Wrench absorb, specular, diffuse, drag;
 };
+
+// How the rays are used (docs/solver.md, "Two ray methods"). exact_sum: the exact unshadowed facet sum minus a
+// ray-traced shadow correction (all hits along each ray): exact where nothing is shadowed. first_hit: the facet
+// laws integrated over the first surface each ray meets, as the classic pixel array does, with the rays stopping
+// there: cheaper wherever much lies hidden behind that surface. automatic picks per direction from the first
+// pass: exact_sum where the sides facing dir hardly exceed the lit area (little is hidden), else first_hit.
+enum class SolverMethod : uint8_t { automatic, exact_sum, first_hit };
+const char* to_string(SolverMethod m);  // "auto", "exact-sum", "first-hit"
+std::optional<SolverMethod> solver_method_from_string(const std::string& name);  // nullopt if unknown
 
 // The library's own defaults are a fixed pixel (R/128, depth 2); settings_from_model gives a model without a
 // [rays] table the default tolerance instead, as `facetray solve` and `build` do.
@@ -31,6 +42,9 @@ struct SolverSettings {
   bool basis = false;       // also fill DirectionResult::basis
   bool parallel = true;     // TBB over fixed tiles inside one direction
   double max_pass_bytes = double(size_t(1) << 30);  // pixel arrays of one direction's pass; bounds the pixel
+  SolverMethod method = SolverMethod::automatic;
+  // automatic: exact_sum when (facing exposed projected area) / (lit area of the first pass) <= 1 + this.
+  double hidden_fraction = 0.1;
 };
 
 struct DirectionResult {
@@ -40,6 +54,7 @@ struct DirectionResult {
   double lit_area = 0.0;                          // m^2, cross-section perpendicular to dir that the rays hit
   uint64_t rays = 0;
   uint32_t deepest_stack = 0;                     // most hits one ray collected (all are kept, none dropped)
+  SolverMethod method = SolverMethod::exact_sum;  // the method this direction used (never automatic)
   bool tolerance_met = true;                      // false: a tolerance was set and the finest pixel allowed
                                                   // (R/4096 or the memory budget) still estimates more error
   double err_srp_force = 0.0, err_srp_torque = 0.0;    // estimated absolute error (m^2, m^3)
@@ -60,6 +75,7 @@ inline constexpr double kErrorSigmas = 4.0;
 struct RayOverrides {
   std::optional<double> pixel, tolerance;
   std::optional<int> max_depth;
+  std::optional<SolverMethod> method;
 };
 
 // Solver settings from the model's [rays] table and any overrides: a pixel with no tolerance anywhere is a fixed
@@ -87,6 +103,7 @@ class Solver {
   std::unique_ptr<Scene> scene_;
   struct DragTables;
   std::unique_ptr<DragTables> drag_;
+  std::unique_ptr<Footprint> footprint_;
 };
 
 }  // namespace facetray

@@ -35,7 +35,7 @@ StackSurvey survey_stacks(const Scene& scene, const std::vector<Eigen::Vector3d>
       uint64_t rays = 0;
       std::array<rays::RayHits, 16> hits;
       std::array<Eigen::Vector3d, 16> origin;
-      rays::for_each_packet(f, t, [&](const rays::Cell* cells, const int*, int count) {
+      rays::for_each_packet(f, t, nullptr, [&](const rays::Cell* cells, const int*, int count) {
         rays::cast_all_hits(scene.get(), f, cells, count, false, hits.data(), origin.data());
         rays += count;
         for (int l = 0; l < count; ++l) {

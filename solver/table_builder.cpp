@@ -105,7 +105,8 @@ std::string solver_settings_json(const SolverSettings& s) {
   // error_sigmas: what the error channels mean (tables before it held 3 sigma; docs/solver.md).
   const nlohmann::json j = {{"pixel", s.pixel},       {"tolerance", s.tolerance}, {"max_depth", s.max_depth},
                             {"adaptive", s.adaptive}, {"jitter", s.jitter},       {"seed", s.seed},
-                            {"basis", s.basis},       {"error_sigmas", kErrorSigmas}};
+                            {"basis", s.basis},       {"error_sigmas", kErrorSigmas},
+                            {"method", to_string(s.method)}};
   return j.dump();  // keys sorted, shortest round-trip numbers: deterministic
 }
 

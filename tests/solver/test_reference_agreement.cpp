@@ -1,4 +1,4 @@
-// The solver at its default settings against the independent reference (bench/reference: a first-hit pixel
+// The solver at its default settings, with each ray method, against the independent reference (bench/reference: a first-hit pixel
 // array that shares no code with solver/, here with stratified jitter at R/1024), on the real meshes the project
 // ships and on the sample spacecraft, over 16 Fibonacci directions. Bounds (issue "Correct on real CAD meshes"):
 // mean |error| <= 0.2 % and worst <= 0.5 %, lit area against the reference's silhouette, forces relative
@@ -103,10 +103,13 @@ void check(const std::string& what, const std::vector<double>& e, double mean_bo
   std::cout << "  " << what << ": mean " << mean(e) << ", worst " << worst(e) << "\n";
 }
 
-void agree(const std::string& mesh) {
+void agree(const std::string& mesh, SolverMethod method) {
   for (const std::string& law : kDrag) {
     const Geometry g = load_geometry(mesh == "sample" ? sample_model(law) : write_model(mesh, law));
-    const Solver solver(g, settings_from_model(g.spec));
+    SolverSettings settings = settings_from_model(g.spec);  // the default, with the method given
+    settings.method = method;
+    const Solver solver(g, settings);
+    int first_hit = 0;
     const ref::FirstHitArray array(g);
     const double pixel = array.radius() / 1024.0;
     // R about the reference point: the torque scale |F| R (|T| itself vanishes at symmetric directions).
@@ -116,6 +119,7 @@ void agree(const std::string& mesh) {
     double own = 0;  // the reference's own error, largest over directions and vectors (two seeds, flat plate)
     for (const Vector3d& d : fibonacci(16)) {
       const DirectionResult r = solver.solve(d);
+      first_hit += r.method == SolverMethod::first_hit;
       const ref::FirstHitResult a = array.trace(d, pixel, stream(law), true, 1);
       if (law == "flat_plate") {
         const ref::FirstHitResult b = array.trace(d, pixel, stream(law), true, 2);
@@ -135,7 +139,8 @@ void agree(const std::string& mesh) {
       // An opaque body: what the rays hit can never exceed the silhouette.
       EXPECT_LE(r.lit_area, a.silhouette * (1 + 5e-3)) << mesh << " " << d.transpose();
     }
-    std::cout << mesh << ", drag " << law << " (reference R/1024 jittered"
+    std::cout << mesh << ", drag " << law << ", method " << to_string(method) << " (first-hit in " << first_hit
+              << " of 16 directions; reference R/1024 jittered"
               << (law == "flat_plate" ? ", own error <= " + std::to_string(own) : std::string()) << "):\n";
     if (law == "flat_plate") {
       check(mesh + " lit area", e.lit);
@@ -149,6 +154,12 @@ void agree(const std::string& mesh) {
 
 }  // namespace
 
-TEST(ReferenceAgreement, Aquarius) { agree("aquarius"); }
-TEST(ReferenceAgreement, Lro) { agree("lro"); }
-TEST(ReferenceAgreement, SampleSpacecraft) { agree("sample"); }
+TEST(ReferenceAgreement, Aquarius) { agree("aquarius", SolverMethod::automatic); }
+TEST(ReferenceAgreement, Lro) { agree("lro", SolverMethod::automatic); }
+TEST(ReferenceAgreement, SampleSpacecraft) { agree("sample", SolverMethod::automatic); }
+TEST(ReferenceAgreement, AquariusFirstHit) { agree("aquarius", SolverMethod::first_hit); }
+TEST(ReferenceAgreement, LroFirstHit) { agree("lro", SolverMethod::first_hit); }
+TEST(ReferenceAgreement, SampleSpacecraftFirstHit) { agree("sample", SolverMethod::first_hit); }
+TEST(ReferenceAgreement, AquariusExactSum) { agree("aquarius", SolverMethod::exact_sum); }
+TEST(ReferenceAgreement, LroExactSum) { agree("lro", SolverMethod::exact_sum); }
+TEST(ReferenceAgreement, SampleSpacecraftExactSum) { agree("sample", SolverMethod::exact_sum); }

@@ -338,14 +338,21 @@ TEST(TableBuilder, RecombinedBasisEqualsRetracedTable) {
   TempDir dir("basis");
   const build_test::Optics cells{0.1, 0.2, 2.0}, kapton{0.4, 0.3, 2.4}, mli{0.05, 0.6, 2.2};
   const Geometry g = load_geometry(build_test::write_plates_model(dir.path, cells, kapton, mli));
-  build(g, test_settings(g, true), grid_of(15, 15), dir / "basis.exr");
+  // A fixed pixel: a tolerance search would pick its pixel from each table's own forces, so the two tables
+  // would not be traced with the same rays.
+  auto fixed = [](const Geometry& geo, bool basis) {
+    SolverSettings s = test_settings(geo, basis);
+    s.tolerance = 0.0;
+    return s;
+  };
+  build(g, fixed(g, true), grid_of(15, 15), dir / "basis.exr");
   const Table original = Table::load(dir / "basis.exr");
   EXPECT_EQ(original.basis_materials(), (std::vector<std::string>{"cells", "kapton", "mli"}));
 
   const build_test::Optics cells2{0.5, 0.1, 1.5}, kapton2{0.0, 0.9, 3.0}, mli2{0.7, 0.25, 2.6};
   TempDir dir2("basis-retraced");
   const Geometry g2 = load_geometry(build_test::write_plates_model(dir2.path, cells2, kapton2, mli2));
-  build(g2, test_settings(g2, false), grid_of(15, 15), dir2 / "retraced.exr");
+  build(g2, fixed(g2, false), grid_of(15, 15), dir2 / "retraced.exr");
   const TableData retraced = read_exr(dir2 / "retraced.exr");
 
   const Table recombined = original.recombined({{"cells", {cells2.specular, cells2.diffuse, cells2.drag_cd}},

@@ -29,6 +29,7 @@ nlohmann::json result_json(const DirectionResult& r) {
           {"rays", r.rays},
           {"deepest_stack", r.deepest_stack},
           {"tolerance_met", r.tolerance_met},
+          {"method", to_string(r.method)},
           {"error",
            {{"srp_force", r.err_srp_force},
             {"srp_torque", r.err_srp_torque},
@@ -48,7 +49,7 @@ void print_text(const DirectionResult& r) {
             << "  drag  force/q  " << v(r.drag.force) << " m^2   torque/q " << v(r.drag.torque) << " m^3"
             << "   (error " << std::setprecision(3) << r.err_drag_force << " m^2)\n"
             << "  lit area " << std::setprecision(6) << r.lit_area << " m^2, " << r.rays << " rays, up to "
-            << r.deepest_stack << " hits along one ray\n";
+            << r.deepest_stack << " hits along one ray (" << to_string(r.method) << ")\n";
 }
 
 void run(const SolveOptions& o) {

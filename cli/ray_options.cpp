@@ -12,6 +12,7 @@ void add_ray_options(CLI::App& sub, RayOptions& r) {
   sub.add_option("--pixel", r.pixel, "Pixel size in model units (overrides [rays] pixel)");
   sub.add_option("--tolerance", r.tolerance, "Target relative force error (overrides [rays] tolerance)");
   sub.add_option("--max-depth", r.max_depth, "Adaptive refinement levels (overrides [rays] max_depth)");
+  sub.add_option("--method", r.method, "Ray method: auto, first-hit or exact-sum (overrides [rays] method)");
 }
 
 SolverSettings solver_settings(const ModelSpec& spec, const RayOptions& r) {
@@ -31,6 +32,10 @@ SolverSettings solver_settings(const ModelSpec& spec, const RayOptions& r) {
       throw InputError("--max-depth " + std::to_string(*r.max_depth) + ": expected an integer from 0 to 8");
     over.max_depth = *r.max_depth;
   }
+  if (r.method) {
+    over.method = solver_method_from_string(*r.method);
+    if (!over.method) throw InputError("--method " + *r.method + ": expected auto, first-hit or exact-sum");
+  }
   return settings_from_model(spec, over);
 }
 
@@ -39,6 +44,7 @@ std::string ray_options_text(const RayOptions& r) {
   if (r.pixel) c += " --pixel " + text::shortest(*r.pixel);
   if (r.tolerance) c += " --tolerance " + text::shortest(*r.tolerance);
   if (r.max_depth) c += " --max-depth " + std::to_string(*r.max_depth);
+  if (r.method) c += " --method " + *r.method;
   return c;
 }
 

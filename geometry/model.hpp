@@ -49,6 +49,7 @@ struct RaySpec {
   std::optional<double> pixel;       // metres
   std::optional<double> tolerance;   // relative to |F|
   std::optional<int> max_depth;      // adaptive refinement levels
+  std::optional<std::string> method;  // "auto" | "first-hit" | "exact-sum" (docs/solver.md, "Two ray methods")
 };
 
 struct ModelSpec {

@@ -47,7 +47,7 @@ const std::vector<std::string> kComponentKeys = {"name", "mesh", "material", "ba
                                                  "materials", "translate", "rotate_deg"};
 const std::vector<std::string> kDragKeys = {"model", "speed_ratio", "temperature", "velocity", "molar_mass"};
 const std::vector<std::string> kDragModels = {"flat_plate", "newton", "sentman", "schaaf_chambre", "cook"};
-const std::vector<std::string> kRayKeys = {"pixel", "tolerance", "max_depth"};
+const std::vector<std::string> kRayKeys = {"pixel", "tolerance", "max_depth", "method"};
 const std::vector<std::string> kMassKeys = {"mass", "inertia", "residual_dipole"};
 
 // rho_s + rho_d may exceed 1 by rounding only (0.7 + 0.3 is 1 + 1 ulp in binary).
@@ -208,6 +208,11 @@ void read_rays(const TomlTable& top, ModelSpec& spec) {
     spec.rays.tolerance = *tol;
   }
   if (auto depth = t.integer_in("max_depth", 0, 8)) spec.rays.max_depth = static_cast<int>(*depth);
+  if (auto method = t.string("method")) {
+    if (*method != "auto" && *method != "first-hit" && *method != "exact-sum")
+      t.fail("method", "expected \"auto\", \"first-hit\" or \"exact-sum\", got \"" + *method + "\"");
+    spec.rays.method = *method;
+  }
 }
 
 void read_mass(const TomlTable& top, ModelSpec& spec) {

@@ -118,7 +118,7 @@ py::dict info(const Table& t) {
 }
 
 py::dict solve(const std::filesystem::path& model, const Dirs& dirs, std::optional<double> pixel,
-               std::optional<double> tolerance, std::optional<int> max_depth) {
+               std::optional<double> tolerance, std::optional<int> max_depth, std::optional<std::string> method) {
   const DirView v = view_of(dirs);
   std::vector<Eigen::Vector3d> d(v.n);
   for (size_t k = 0; k < v.n; ++k) {
@@ -131,6 +131,9 @@ py::dict solve(const std::filesystem::path& model, const Dirs& dirs, std::option
   if (pixel && !(*pixel > 0.0 && std::isfinite(*pixel))) throw InputError("pixel: must be a positive number (model units)");
   if (tolerance && !(*tolerance > 0.0 && std::isfinite(*tolerance))) throw InputError("tolerance: must be a positive number");
   if (max_depth && *max_depth < 0) throw InputError("max_depth: must be >= 0");
+  std::optional<SolverMethod> how;
+  if (method && !(how = solver_method_from_string(*method)))
+    throw InputError("method: expected 'auto', 'first-hit' or 'exact-sum', got '" + *method + "'");
 
   std::vector<DirectionResult> results(v.n);
   {
@@ -140,6 +143,7 @@ py::dict solve(const std::filesystem::path& model, const Dirs& dirs, std::option
     if (pixel) over.pixel = *pixel * geometry.spec.unit_scale;
     over.tolerance = tolerance;
     over.max_depth = max_depth;
+    over.method = how;
     const Solver solver(geometry, settings_from_model(geometry.spec, over));
     for (size_t k = 0; k < v.n; ++k) results[k] = solver.solve(d[k]);
   }
@@ -179,6 +183,14 @@ py::dict solve(const std::filesystem::path& model, const Dirs& dirs, std::option
   out["errors"] = errors;
   out["deepest_stack"] = deepest;
   out["tolerance_met"] = met;
+  // The ray method each direction used (docs/solver.md, "Two ray methods"): a string, or a list of them.
+  if (v.single) {
+    out["method"] = std::string(to_string(results[0].method));
+  } else {
+    py::list methods;
+    for (const DirectionResult& r : results) methods.append(std::string(to_string(r.method)));
+    out["method"] = methods;
+  }
   return out;
 }
 
@@ -247,7 +259,7 @@ PYBIND11_MODULE(facetray, m) {
            });
 
   m.def("solve", &solve, py::arg("model_path"), py::arg("dirs"), py::arg("pixel") = py::none(),
-        py::arg("tolerance") = py::none(), py::arg("max_depth") = py::none(),
+        py::arg("tolerance") = py::none(), py::arg("max_depth") = py::none(), py::arg("method") = py::none(),
         "Ray-trace a model for each direction (as `facetray solve`); dict of numpy arrays: srp_force, "
         "srp_torque, drag_force, drag_torque, lit_area, rays, errors");
 }

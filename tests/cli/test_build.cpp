@@ -228,7 +228,7 @@ TEST_F(BuildCli, BadRayOptionsAreBadInput) {
   const std::string out = (dir_->path / "x.exr").string();
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
       {{"--pixel", "-0.1"}, "--pixel -0.1"}, {{"--tolerance", "1.5"}, "--tolerance 1.5"},
-      {{"--max-depth", "9"}, "--max-depth 9"}};
+      {{"--max-depth", "9"}, "--max-depth 9"}, {{"--method", "fast"}, "--method fast"}};
   for (const auto& [opts, text] : cases) {
     std::vector<std::string> args = {model_->string(), "--step", "30", "--out", out};
     args.insert(args.end(), opts.begin(), opts.end());

@@ -107,6 +107,7 @@ temperature = 1000.0
 pixel = 0.005
 tolerance = 1e-4
 max_depth = 2
+method = "first-hit"
 
 [mass]
 mass = 500.0
@@ -190,6 +191,9 @@ const BadCase kBadCases[] = {
     {"tolerance_big", "tolerance = 1e-4", "tolerance = 2.0", nullptr, "tolerance", "< 1"},
     {"depth_high", "max_depth = 2", "max_depth = 9", nullptr, "max_depth", "[0, 8]"},
     {"depth_negative", "max_depth = 2", "max_depth = -1", nullptr, "max_depth", "[0, 8]"},
+    {"method_unknown", "method = \"first-hit\"", "method = \"firsthit\"", nullptr, "method",
+     "expected \"auto\", \"first-hit\" or \"exact-sum\""},
+    {"method_type", "method = \"first-hit\"", "method = 1", nullptr, "method", "string"},
     {"mass_negative", "mass = 500.0", "mass = -1.0", nullptr, "mass", "> 0"},
     {"inertia_shape", "inertia = [1, 0, 0, 0, 2, 0, 0, 0, 3]", "inertia = [1, 2, 3]", nullptr, "inertia",
      "9 numbers"},
@@ -339,6 +343,7 @@ TEST(ModelFile, ReadsEveryKeyOfTheExample) {
   EXPECT_EQ(s.rays.pixel.value_or(0), 0.005);
   EXPECT_EQ(s.rays.tolerance.value_or(0), 1e-4);
   EXPECT_EQ(s.rays.max_depth.value_or(-1), 2);
+  EXPECT_EQ(s.rays.method.value_or(""), "auto");
 
   EXPECT_EQ(s.mass.value_or(0), 500.0);
   ASSERT_TRUE(s.inertia.has_value());

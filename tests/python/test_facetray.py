@@ -233,6 +233,18 @@ def test_solve_equals_cli_solve():
     np.testing.assert_allclose(out["errors"], errors, rtol=1e-12, atol=1e-15)
     np.testing.assert_array_equal(out["deepest_stack"], [x["deepest_stack"] for x in res])
     np.testing.assert_array_equal(out["tolerance_met"], [x["tolerance_met"] for x in res])
+    assert out["method"] == [x["method"] for x in res]
+    assert set(out["method"]) <= {"first-hit", "exact-sum"}
+    # Each method on its own, as `--method` gives it; an unknown one is an InputError naming the argument.
+    for method in ("first-hit", "exact-sum"):
+        r = cli(*(args + ["--method", method]))
+        assert r.returncode == 0, r.stderr
+        res = json.loads(r.stdout)["results"]
+        out = facetray.solve(model, dirs, pixel=0.05, method=method)
+        assert out["method"] == [method] * len(dirs)
+        np.testing.assert_allclose(out["srp_force"], [x["srp"]["force"] for x in res], rtol=1e-12, atol=1e-14)
+    with pytest.raises(facetray.InputError, match="method"):
+        facetray.solve(model, dirs, method="fast")
     with pytest.raises(facetray.InputError, match=r"dirs\[1\]"):
         facetray.solve(model, [[1, 0, 0], [0, 0, 0]])
 

@@ -73,14 +73,15 @@ struct Stat {
 
 struct Row {
   std::string method, label;
-  double seconds = 0, rays = 0;  // mean per direction
+  double seconds = 0, cpu = 0, rays = 0;  // mean per direction: wall and CPU (all threads) seconds
   Stat err[4], lit;
   // Error estimate against the truth (facetray rows only).
   int cases = 0, covered = 0, skipped = 0, untolerated = 0;
   Stat ratio;  // reported error / true error
   json misses = json::array();  // the cases the estimate did not cover
   json to_json() const {
-    json j = {{"method", method}, {"label", label}, {"seconds_per_direction", seconds}, {"rays_per_direction", rays},
+    json j = {{"method", method}, {"label", label}, {"seconds_per_direction", seconds},
+              {"cpu_seconds_per_direction", cpu}, {"rays_per_direction", rays},
               {"lit_rel_mean", lit.mean()}, {"lit_rel_max", lit.max()}};
     for (int k = 0; k < 4; ++k) {
       j[std::string(kVector[k]) + "_rel_mean"] = err[k].mean();
@@ -207,15 +208,24 @@ int main(int argc, char** argv) {
   try {
     const Options o = parse_options(argc, argv);
     const auto names = models_or(o, {"aquarius", "lro", "sample"});
-    const auto dirs = fibonacci_directions(o.full ? 64 : 16);
-    const double truth_div = o.full ? 8192.0 : 4096.0;
+    // Quick looks while developing (never for published figures): --truth DIV, --directions N, --no-extras.
+    double truth_div = o.full ? 8192.0 : 4096.0;
+    int ndirs = o.full ? 64 : 16;
+    bool extras = true;
+    for (size_t i = 0; i < o.rest.size(); ++i) {
+      if (o.rest[i] == "--truth" && i + 1 < o.rest.size()) truth_div = std::stod(o.rest[++i]);
+      else if (o.rest[i] == "--directions" && i + 1 < o.rest.size()) ndirs = std::stoi(o.rest[++i]);
+      else if (o.rest[i] == "--no-extras") extras = false;
+      else throw std::invalid_argument("unknown option " + o.rest[i]);
+    }
+    const auto dirs = fibonacci_directions(ndirs);
     json result;
     result["machine"] = machine_info();
     result["directions"] = dirs.size();
     result["truth"] = "bench/reference first-hit array, jittered, R/" + fmt(truth_div, 0) + ", mean of 2 seeds";
-    TextTable t({"model", "method", "setting", "ms/dir", "rays/dir", "lit mean", "srp F mean", "srp F max",
+    TextTable t({"model", "method", "setting", "ms/dir", "cpu ms/dir", "rays/dir", "lit mean", "srp F mean", "srp F max",
                  "srp T mean", "drag F mean", "drag T mean", "est covers", "est/true"});
-    TextTable ratio({"model", "target", "classic ms/dir", "facetray ms/dir", "facetray / classic",
+    TextTable ratio({"model", "target", "classic cpu ms/dir", "facetray cpu ms/dir", "facetray / classic",
                      "truth's own error"});
     TextTable cover({"model", "cases", "covered", "coverage", "median est/true", "skipped (truth too coarse)"});
     TextTable laws({"model", "drag law", "drag F mean", "drag F max", "drag T mean", "drag T max", "ref own"});
@@ -251,7 +261,9 @@ int main(int argc, char** argv) {
       for (double div : {32.0, 64.0, 128.0, 256.0, 512.0, 1024.0, 2048.0, 4096.0}) {
         Row r{"classic", "R/" + fmt(div, 0)};
         for (size_t i = 0; i < dirs.size(); ++i) {
+          const double c0 = cpu_s();
           const ref::FirstHitResult a = array.trace(dirs[i], Rs / div, stream);
+          r.cpu += (cpu_s() - c0) / double(dirs.size());
           r.seconds += a.seconds / double(dirs.size());
           r.rays += double(a.rays) / double(dirs.size());
           const Rel e = relative(of(a), truth[i], R);
@@ -267,29 +279,38 @@ int main(int argc, char** argv) {
       ladder.push_back({(own_rays ? "model [rays]" : "default") +
                             (model.tolerance > 0 ? " (tolerance " + sci(model.tolerance, 0) + ")" : std::string()),
                         model});
-      for (double div : {16.0, 32.0, 64.0, 128.0, 256.0, 512.0}) {
-        SolverSettings s;
-        s.pixel = Rs / div;
-        ladder.push_back({"R/" + fmt(div, 0) + " depth 2", s});
-      }
-      for (double div : {128.0, 512.0}) {
-        SolverSettings s;
-        s.pixel = Rs / div;
-        s.adaptive = false;
-        ladder.push_back({"R/" + fmt(div, 0) + " uniform", s});
-      }
-      for (double tol : {1e-2, 1e-3, 3e-4, 1e-4}) {
-        SolverSettings s;
-        s.tolerance = tol;
-        ladder.push_back({"tolerance " + sci(tol, 0), s});
+      // Each ray method over pixels (uniform and depth 2) and tolerances; "auto" is what users get. The exact
+      // sum alone is run on a shorter ladder: at fine settings on CAD meshes it takes seconds per direction.
+      for (SolverMethod method : {SolverMethod::automatic, SolverMethod::first_hit, SolverMethod::exact_sum}) {
+        const bool exact = method == SolverMethod::exact_sum;
+        const std::string name_m = to_string(method);
+        for (double div : {16.0, 32.0, 64.0, 128.0, 256.0, 512.0, 1024.0}) {
+          for (int depth : {0, 2}) {
+            if (exact && (div > 256.0 || (depth == 0 && div != 128.0))) continue;
+            if (method == SolverMethod::first_hit && div > 512.0) continue;
+            SolverSettings s;
+            s.method = method;
+            s.pixel = Rs / div;
+            s.max_depth = depth;
+            ladder.push_back({name_m + " R/" + fmt(div, 0) + (depth ? " depth 2" : " uniform"), s});
+          }
+        }
+        for (double tol : {1e-2, 3e-3, 1e-3, 3e-4, 1e-4}) {
+          if (exact && tol < 1e-3) continue;
+          SolverSettings s;
+          s.method = method;
+          s.tolerance = tol;
+          ladder.push_back({name_m + " tolerance " + sci(tol, 0), s});
+        }
       }
       const size_t model_row = rows.size();  // the first facetray row
       for (const auto& [label, s] : ladder) {
         const Solver solver(g, s);
         Row r{"facetray", label};
         for (size_t i = 0; i < dirs.size(); ++i) {
-          const double ts = now_s();
+          const double ts = now_s(), c0 = cpu_s();
           const DirectionResult d = solver.solve(dirs[i]);
+          r.cpu += (cpu_s() - c0) / double(dirs.size());
           r.seconds += (now_s() - ts) / double(dirs.size());
           r.rays += double(d.rays) / double(dirs.size());
           r.untolerated += !d.tolerance_met;
@@ -320,8 +341,9 @@ int main(int argc, char** argv) {
       std::vector<std::pair<double, double>> classic_curve, facetray_curve;
       Row all{"facetray", "all settings"};
       for (const Row& r : rows) {
-        (r.method == "classic" ? classic_curve : facetray_curve).push_back({r.seconds, r.err[0].mean()});
-        t.add({name, r.method, r.label, fmt(r.seconds * 1e3, 2), fmt(r.rays, 0), sci(r.lit.mean()),
+        // CPU time (the goal's measure: on a shared machine it does not count waiting for a core).
+        (r.method == "classic" ? classic_curve : facetray_curve).push_back({r.cpu, r.err[0].mean()});
+        t.add({name, r.method, r.label, fmt(r.seconds * 1e3, 2), fmt(r.cpu * 1e3, 2), fmt(r.rays, 0), sci(r.lit.mean()),
                sci(r.err[0].mean()), sci(r.err[0].max()), sci(r.err[1].mean()), sci(r.err[2].mean()),
                sci(r.err[3].mean()),
                r.method == "facetray" && r.cases ? fmt(100.0 * r.covered / r.cases, 1) + " %" : "",
@@ -348,18 +370,19 @@ int main(int argc, char** argv) {
                    std::isnan(tf) ? "not reached" : (bf ? "<= " : "") + fmt(tf * 1e3, 2),
                    std::isnan(tc) || std::isnan(tf) ? "-" : mark + fmt(tf / tc, 2),
                    sci(own.mean()) + (fine_enough ? "" : " (not 10x finer)")});
-        jm["ratio"].push_back({{"target", target}, {"classic_seconds", tc}, {"facetray_seconds", tf},
+        jm["ratio"].push_back({{"target", target}, {"classic_cpu_seconds", tc}, {"facetray_cpu_seconds", tf},
                                {"classic_is_upper_bound", bc}, {"facetray_is_upper_bound", bf},
                                {"facetray_over_classic", tf / tc}, {"truth_10x_finer", fine_enough}});
       }
-      if (name == "lro") jm["grid_10deg"] = grid_check(name, g, array, stream, R, grid);
-      jm["drag_laws"] = drag_laws(name, g, array, dirs, R, laws);
+      if (extras && name == "lro") jm["grid_10deg"] = grid_check(name, g, array, stream, R, grid);
+      if (extras) jm["drag_laws"] = drag_laws(name, g, array, dirs, R, laws);
       result["models"][name] = jm;
     }
     t.print("Accuracy per cost against " + result["truth"].get<std::string>() + ", " + std::to_string(dirs.size()) +
             " directions; errors relative to |F| (torques to |F| R); est covers = share of cases where the reported "
             "error bounds the true error");
-    ratio.print("facetray / classic first-hit pixel array: time per direction at equal mean true force error");
+    ratio.print("facetray / classic first-hit pixel array: CPU time per direction (2 threads) at equal mean true "
+                "force error");
     cover.print("Error estimate coverage (cases = direction x {srp F, srp T, drag F, drag T})");
     laws.print("Other drag laws at the default settings against the jittered reference at R/2048 (Sentman: s = 7, "
                "T = 1000 K; its lee sides as the whole-area sum the model defines)");

@@ -79,8 +79,9 @@ void Footprint::mask(const rays::Frame& f, std::vector<uint8_t>& out) const {
   for (size_t g = 0; g < glo_.size(); ++g) {
     int i0, i1, j0, j1;
     if (!rect(glo_[g], ghi_[g], i0, i1, j0, j1)) continue;
-    // A group whose shadow spans at most 2 x 2 packets: its children could hardly leave one of them out.
-    if ((i1 - i0 + 1) * (j1 - j0 + 1) <= 4) {
+    // A group whose shadow spans at most 2 x 2 packets, or any group on a coarse grid (at most 16 x 16
+    // packets, where a few sky packets cost less than projecting every cluster): the group's box alone.
+    if (m <= 16 || (i1 - i0 + 1) * (j1 - j0 + 1) <= 4) {
       fill(i0, i1, j0, j1);
       continue;
     }

@@ -13,7 +13,8 @@ namespace facetray {
 
 // Triangles in groups of up to kClusterSize, spatially coherent (Morton order of centroids), each with its
 // axis-aligned box, and groups of kGroupSize such clusters with theirs. Built once per solver; a direction
-// projects the boxes instead of the triangles, a group's own box where it covers only a few packets anyway.
+// projects the boxes instead of the triangles, a group's own box where it covers only a few packets anyway or
+// the grid is coarse.
 class Footprint {
  public:
   static constexpr int kClusterSize = 32, kGroupSize = 32;

@@ -80,6 +80,12 @@ Eigen::Vector3d cell_origin(const Frame& f, const Cell& c, bool jitter) {
   return f.origin0 + (c.x + jx * c.size) * f.u + (c.y + jy * c.size) * f.w;
 }
 
+RTCIntersectContextFlags packet_flags(const Frame& f) {
+  // Measured on Aquarius (bench_profile, first-hit): at R/16 incoherent traversal takes 0.78x the CPU time of
+  // coherent, at R/32 the same, at R/128 1.5x. A packet spans 4 pixels: coarse pixels make it incoherent.
+  return f.n <= kCoherentFromPixels ? RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT : RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+}
+
 void set_ray(RTCRayHit16& rh, int l, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, float tfar) {
   rh.ray.org_x[l] = float(origin.x());
   rh.ray.org_y[l] = float(origin.y());
@@ -109,7 +115,7 @@ void cast_all_hits(RTCScene scene, const Frame& f, const Cell* cells, int count,
   }
   CollectContext cc;
   rtcInitIntersectContext(&cc.ctx);
-  cc.ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  cc.ctx.flags = packet_flags(f);
   cc.ctx.filter = collect_hits;
   cc.hits = hits;
   rtcIntersect16(valid, scene, &cc.ctx, &rh);
@@ -128,7 +134,7 @@ void cast_first_layer(RTCScene scene, const Frame& f, const Cell* cells, int cou
     cc.nearest[l] = float(f.tfar);
   }
   rtcInitIntersectContext(&cc.ctx);
-  cc.ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  cc.ctx.flags = packet_flags(f);
   cc.ctx.filter = collect_first_layer;
   cc.hits = hits;
   cc.layer = float(f.layer_t) * 1.001f;  // a little over: float rounding never drops a face of the layer

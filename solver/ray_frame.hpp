@@ -86,6 +86,10 @@ bool outside_disc(const Frame& f, const Cell& c);
 // Ray origin inside a cell: jittered from the cell's key, or its centre.
 Eigen::Vector3d cell_origin(const Frame& f, const Cell& c, bool jitter);
 
+// Grids of at most this many pixels per side trace their packets as incoherent rays (Embree's context flag).
+constexpr int kCoherentFromPixels = 48;
+RTCIntersectContextFlags packet_flags(const Frame& f);
+
 // Lane l of a packet: a ray from origin along -dir up to tfar (inactive lanes still get sane values).
 void set_ray(RTCRayHit16& rh, int l, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, float tfar);
 

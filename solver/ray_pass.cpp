@@ -158,6 +158,9 @@ void cast_cells(RTCScene scene, const Frame& f, const Evaluator& eval, RayMethod
   }
 }
 
+// Fewer packets to cast than this: the pass runs on the calling thread.
+constexpr size_t kParallelPackets = 64;
+
 // Values of a cell for the sums: its stored ones, or zeros where its signature says nothing was written.
 const double* values_of(uint64_t sig, const double* stored, const double* zeros) { return sig ? stored : zeros; }
 
@@ -392,7 +395,10 @@ RayPassResult ray_pass(const RayPassInput& in) {
     }
   };
 
-  if (in.parallel && tiles > 1) {
+  // A pass of a few hundred rays is over before a second thread has woken: threads would only add their wait.
+  size_t packets = size_t(f.n + 3) / 4 * size_t(f.n + 3) / 4;
+  if (mask) packets = size_t(std::count(arrays->packets.begin(), arrays->packets.end(), uint8_t(1)));
+  if (in.parallel && tiles > 1 && packets >= kParallelPackets) {
     tbb::parallel_for(size_t(0), tiles, phase1);
     tbb::parallel_for(size_t(0), tiles, phase2);
   } else {

@@ -284,19 +284,22 @@ int main(int argc, char** argv) {
       for (SolverMethod method : {SolverMethod::automatic, SolverMethod::first_hit, SolverMethod::exact_sum}) {
         const bool exact = method == SolverMethod::exact_sum;
         const std::string name_m = to_string(method);
-        for (double div : {16.0, 32.0, 64.0, 128.0, 256.0, 512.0, 1024.0}) {
-          for (int depth : {0, 2}) {
+        for (double div : {16.0, 24.0, 32.0, 45.0, 64.0, 90.0, 128.0, 256.0, 512.0, 1024.0}) {
+          for (int depth : {0, 1, 2}) {
+            const bool octave = div == 16.0 || div == 32.0 || div == 64.0 || div >= 128.0;
+            if (method != SolverMethod::automatic && (!octave || depth == 1)) continue;  // auto: the dense ladder
+            if (method == SolverMethod::automatic && depth == 1 && div > 128.0) continue;
             if (exact && (div > 256.0 || (depth == 0 && div != 128.0))) continue;
             if (method == SolverMethod::first_hit && div > 512.0) continue;
             SolverSettings s;
             s.method = method;
             s.pixel = Rs / div;
             s.max_depth = depth;
-            ladder.push_back({name_m + " R/" + fmt(div, 0) + (depth ? " depth 2" : " uniform"), s});
+            ladder.push_back({name_m + " R/" + fmt(div, 0) + (depth ? " depth " + std::to_string(depth) : " uniform"), s});
           }
         }
         for (double tol : {1e-2, 3e-3, 1e-3, 3e-4, 1e-4}) {
-          if (exact && tol < 1e-3) continue;
+          if (exact && tol < 3e-3) continue;
           SolverSettings s;
           s.method = method;
           s.tolerance = tol;

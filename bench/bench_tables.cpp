@@ -167,12 +167,13 @@ int main(int argc, char** argv) {
       const SolverSettings base = settings_from_model(g.spec);
       json jm;
       jm["triangles"] = g.size();
-      // Variants: the model's default accuracy, and for Aquarius a 0.1 % force tolerance (the stated goal).
+      // Variants: the model's default accuracy, and for Aquarius tolerance 1e-2, the cheapest tolerance whose
+      // true mean force error bench_accuracy measures below the 0.1 % of goal P2 (docs/performance.md).
       std::vector<std::pair<std::string, SolverSettings>> variants = {{"default", base}};
       if (name == "aquarius") {
         SolverSettings t = base;
-        t.tolerance = 1e-3;
-        variants.push_back({"tolerance 1e-3", t});
+        t.tolerance = 1e-2;
+        variants.push_back({"tolerance 1e-2", t});
       }
       for (const auto& [label, settings] : variants) {
         double fixed_s = 0;

@@ -288,10 +288,10 @@ RayPassResult ray_pass(const RayPassInput& in) {
   };
 
   // A phase-1 pixel's values, from the list of the tile that holds it (zeros when nothing was shadowed).
-  auto pixel_values = [&](size_t id) -> const double* {
+  auto pixel_values = [&](int i, int j) -> const double* {
+    const size_t id = size_t(j) * n + i;
     if (sig[id] == 0) return zeros.data();
-    const size_t i = id % size_t(n), j = id / size_t(n);
-    const size_t t = (j / rays::kTile) * size_t(f.tiles_x) + i / rays::kTile;
+    const size_t t = size_t(j / rays::kTile) * size_t(f.tiles_x) + size_t(i / rays::kTile);
     return out[t].vals.data() + size_t(slot[id]) * k;
   };
 
@@ -324,20 +324,20 @@ RayPassResult ray_pass(const RayPassInput& in) {
             continue;  // its values are in the tile's sum already
           }
         }
-        int other = -1, first = -1;
+        int other_i = -1, other_j = -1, first = -1;
         bool split = false;
         for (int dj = -1; dj <= 1; ++dj)
           for (int di = -1; di <= 1; ++di) {
             const int ii = i + di, jj = j + dj;
             if (ii < 0 || jj < 0 || ii >= n || jj >= n || (di == 0 && dj == 0)) continue;
             const int nb = jj * n + ii;
-            if (other < 0 && sig[nb] != sig[id]) other = nb;  // for the boundary error of an unsplit pixel
+            if (other_i < 0 && sig[nb] != s0) other_i = ii, other_j = jj;  // for an unsplit pixel's boundary error
             if (first < 0) first = nb;
             else if (sig[nb] != sig[first]) split = true;
           }
         if (split && in.max_depth > 0 && cast[id]) {
           if (s0 != 0) {  // its sample only decided the split: the sub-cells replace it in the sum
-            const double* v = pixel_values(id);
+            const double* v = pixel_values(i, j);
             for (int m = 0; m < k; ++m) o.acc[m] -= v[m] * p * p;
           }
           const Cell c = rays::pixel_cell(f, i, j);
@@ -346,7 +346,7 @@ RayPassResult ray_pass(const RayPassInput& in) {
                              in.max_depth == 1});
           continue;
         }
-        if (other >= 0) add_boundary_error(o.err, p * p, pixel_values(id), pixel_values(size_t(other)));
+        if (other_i >= 0) add_boundary_error(o.err, p * p, pixel_values(i, j), pixel_values(other_i, other_j));
       }
     std::vector<uint64_t> s;
     std::vector<double> v;

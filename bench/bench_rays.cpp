@@ -2,10 +2,11 @@
 //
 // For each mesh, on the same directions and the same thread count, interleaved round by round so that the
 // machine's noise hits every variant alike:
-//   raw first-hit   rtcIntersect16 over the solver's phase-1 grid, nothing done with the hits (the limit);
-//   raw all-hits    the same rays with the solver's collect-every-hit context filter, nothing else;
-//   solver uniform  Solver::solve with max_depth 0: exactly the raw grid's rays, plus the facet sums and hit work;
-//   solver adaptive Solver::solve as configured (refinement on): its own ray count.
+//   raw first-hit, disc       rtcIntersect16 over the solver's phase-1 grid on the whole disc (the classic rays);
+//   raw first-hit, footprint  the same over the packets the solver's footprint keeps (the limit for its rays);
+//   raw all-hits, footprint   those rays with the exact sum's collect-every-hit context filter, nothing else;
+//   solver uniform first-hit  Solver::solve, first-hit, max_depth 0: exactly the footprint rays, plus the hit work;
+//   solver adaptive (auto)    Solver::solve as configured (auto method, refinement on): its own ray count.
 // Two layouts: "table" = TBB over directions, each direction serial (how build_table runs), and "solve" = one
 // direction at a time, TBB over tiles inside it (how `facetray solve` runs).
 #include <tbb/global_control.h>
@@ -64,28 +65,33 @@ json run_layout(const Geometry& g, const Scene& raw_scene, const SolverSettings&
   SolverSettings s_uni = base, s_ada = base;
   s_uni.parallel = s_ada.parallel = !across;
   s_uni.adaptive = false;
+  s_uni.method = SolverMethod::first_hit;  // no probe pass: exactly the footprint grid's rays
   const Solver uniform(g, s_uni), adaptive(g, s_ada);
+  const Footprint footprint(g);
   const double pixel = base.pixel;
   const bool inner = !across;  // raw: TBB over tiles only when the solver does the same
 
-  std::vector<Variant> v = {{"raw first-hit"}, {"raw all-hits"}, {"solver uniform"}, {"solver adaptive"}};
+  // raw first-hit over the whole disc is what the classic array casts; over the footprint, the solver's own rays.
+  std::vector<Variant> v = {{"raw first-hit, disc"}, {"raw first-hit, footprint"}, {"raw all-hits, footprint"},
+                            {"solver uniform first-hit"}, {"solver adaptive (auto)"}};
   std::vector<uint64_t> raw_rays_per_dir(dirs.size()), uni_rays_per_dir(dirs.size());
   for (int r = 0; r < rounds; ++r) {
-    for (int k = 0; k < 4; ++k) {
+    for (int k = 0; k < 5; ++k) {
       std::atomic<uint64_t> rays{0}, hits{0};
       double c = 0;
       const double t = timed(dirs.size(), across, [&](size_t i) {
         uint64_t n = 0, h = 0;
-        if (k < 2) {
+        if (k < 3) {
           const RawResult rr = raw_pass(raw_scene, dirs[i], pixel, base.seed, base.jitter,
-                                        k == 0 ? RawMode::first_hit : RawMode::all_hits, inner);
+                                        k == 2 ? RawMode::all_hits : RawMode::first_hit, inner,
+                                        k == 0 ? nullptr : &footprint);
           n = rr.rays;
           h = rr.hits;
-          if (k == 0) raw_rays_per_dir[i] = n;
+          if (k == 1) raw_rays_per_dir[i] = n;
         } else {
-          const DirectionResult d = (k == 2 ? uniform : adaptive).solve(dirs[i]);
+          const DirectionResult d = (k == 3 ? uniform : adaptive).solve(dirs[i]);
           n = d.rays;
-          if (k == 2) uni_rays_per_dir[i] = n;
+          if (k == 3) uni_rays_per_dir[i] = n;
         }
         rays.fetch_add(n, std::memory_order_relaxed);
         hits.fetch_add(h, std::memory_order_relaxed);
@@ -97,12 +103,13 @@ json run_layout(const Geometry& g, const Scene& raw_scene, const SolverSettings&
     }
   }
   const bool grid_ok = raw_rays_per_dir == uni_rays_per_dir;
-  const double limit = v[0].mrays();
+  const double limit = v[1].mrays();
   json out;
   out["layout"] = across ? "table" : "solve";
   out["grid_matches_solver"] = grid_ok;
-  out["hits_per_ray_all"] = double(v[1].hits) / double(v[1].rays);
-  out["first_hit_fraction"] = double(v[0].hits) / double(v[0].rays);
+  out["hits_per_ray_all"] = double(v[2].hits) / double(v[2].rays);
+  out["first_hit_fraction_disc"] = double(v[0].hits) / double(v[0].rays);
+  out["footprint_ray_fraction"] = double(v[1].rays) / double(v[0].rays);
   for (const Variant& x : v) {
     json j;
     j["rays_per_round"] = x.rays;
@@ -110,15 +117,15 @@ json run_layout(const Geometry& g, const Scene& raw_scene, const SolverSettings&
     j["best_s"] = x.best();
     j["median_s"] = x.median();
     j["mray_per_s"] = x.mrays();
-    j["ratio_to_raw_first_hit"] = x.mrays() / limit;
+    j["ratio_to_raw_first_hit_footprint"] = x.mrays() / limit;
     j["cpu_seconds"] = x.cpu;
     j["mray_per_cpu_s"] = x.mrays_cpu();
-    j["ratio_to_raw_first_hit_cpu"] = x.mrays_cpu() / v[0].mrays_cpu();
-    j["ratio_to_raw_all_hits"] = x.mrays() / v[1].mrays();
+    j["ratio_to_raw_first_hit_footprint_cpu"] = x.mrays_cpu() / v[1].mrays_cpu();
+    j["time_over_raw_disc"] = x.best() / v[0].best();
     out["variants"][x.name] = j;
     table.add({model + " [" + (across ? "table" : "solve") + "]", x.name, std::to_string(x.rays / dirs.size()),
                fmt(x.best(), 3), fmt(x.median(), 3), fmt(x.mrays(), 2), fmt(x.mrays() / limit, 3),
-               fmt(x.mrays() / v[1].mrays(), 3), fmt(x.mrays_cpu(), 2), fmt(x.mrays_cpu() / v[0].mrays_cpu(), 3),
+               fmt(x.best() / v[0].best(), 3), fmt(x.mrays_cpu(), 2), fmt(x.mrays_cpu() / v[1].mrays_cpu(), 3),
                grid_ok ? "ok" : "MISMATCH"});
   }
   return out;
@@ -160,8 +167,8 @@ int main(int argc, char** argv) {
                                                          tbb::global_control::max_allowed_parallelism));
     result["directions"] = ndirs;
     result["rounds"] = rounds;
-    TextTable table({"model [layout]", "variant", "rays/dir", "best s", "median s", "Mray/s", "x first", "x all",
-                     "Mray/CPU-s", "x first CPU", "grid"});
+    TextTable table({"model [layout]", "variant", "rays/dir", "best s", "median s", "Mray/s", "x first fp",
+                     "time / disc", "Mray/CPU-s", "x first fp CPU", "grid"});
     TextTable meshes({"model", "triangles", "radius m", "pixel m", "pixels/side", "max_depth", "hits/ray"});
     for (const std::string& name : names) {
       const ModelRef m = model_ref(name, o.work);
@@ -187,8 +194,8 @@ int main(int argc, char** argv) {
     }
     meshes.print("Meshes (pixel R/128, the solver default without a tolerance, for every variant)");
     table.print("Ray throughput, " + std::to_string(ndirs) + " directions x " + std::to_string(rounds) +
-                " rounds, best of rounds; x first / x all = rate over the raw first-hit / all-hits rate (goal: solver >= 0.9 x "
-                "first); CPU = per CPU second, steadier on a shared machine");
+                " rounds, best of rounds; x first fp = rate over raw first-hit on the same footprint rays; time / disc = "
+                "time over raw first-hit on the whole disc (what the classic array casts); CPU = per CPU second");
     write_json(o.json, result);
     return 0;
   } catch (const std::exception& e) {

@@ -16,13 +16,13 @@ namespace facetray::bench {
 namespace {
 
 // One tile of phase 1: the solver's own packets (rays::for_each_packet) and origins, traced and nothing more.
-RawResult tile(RTCScene scene, const rays::Frame& f, bool jitter, RawMode mode, size_t t) {
+RawResult tile(RTCScene scene, const rays::Frame& f, bool jitter, RawMode mode, size_t t, const uint8_t* mask) {
   RawResult out;
   alignas(64) int valid[16];
   alignas(64) RTCRayHit16 rh;
   thread_local std::array<rays::RayHits, 16> hits;  // as the solver: hit lists keep their capacity
   std::array<Eigen::Vector3d, 16> origin;
-  rays::for_each_packet(f, t, nullptr, [&](const rays::Cell* cells, const int*, int count) {
+  rays::for_each_packet(f, t, mask, [&](const rays::Cell* cells, const int*, int count) {
     out.rays += count;
     if (mode == RawMode::all_hits) {  // the solver's own packet caster: same rays, same filter, nothing after
       rays::cast_all_hits(scene, f, cells, count, jitter, hits.data(), origin.data());
@@ -35,7 +35,7 @@ RawResult tile(RTCScene scene, const rays::Frame& f, bool jitter, RawMode mode, 
     }
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
-    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    ctx.flags = rays::packet_flags(f);
     rtcIntersect16(valid, scene, &ctx, &rh);
     for (int l = 0; l < count; ++l) out.hits += rh.hit.geomID[l] != RTC_INVALID_GEOMETRY_ID;
   });
@@ -45,14 +45,17 @@ RawResult tile(RTCScene scene, const rays::Frame& f, bool jitter, RawMode mode, 
 }  // namespace
 
 RawResult raw_pass(const Scene& scene, const Eigen::Vector3d& dir, double pixel, uint64_t seed, bool jitter,
-                   RawMode mode, bool parallel) {
+                   RawMode mode, bool parallel, const Footprint* footprint) {
   // Solver::solve normalises, ray_pass normalises again: do the same for bit-identical origins.
   const rays::Frame f = rays::make_frame(scene, dir / dir.norm(), pixel, seed);
+  std::vector<uint8_t> packets;
+  if (footprint) footprint->mask(f, packets);
+  const uint8_t* mask = footprint ? packets.data() : nullptr;
   const size_t tiles = size_t(f.tiles_x) * f.tiles_x;
   if (!parallel || tiles == 1) {
     RawResult r;
     for (size_t t = 0; t < tiles; ++t) {
-      const RawResult o = tile(scene.get(), f, jitter, mode, t);
+      const RawResult o = tile(scene.get(), f, jitter, mode, t, mask);
       r.rays += o.rays;
       r.hits += o.hits;
     }
@@ -60,7 +63,7 @@ RawResult raw_pass(const Scene& scene, const Eigen::Vector3d& dir, double pixel,
   }
   std::atomic<uint64_t> rays{0}, hits{0};
   tbb::parallel_for(size_t(0), tiles, [&](size_t t) {
-    const RawResult o = tile(scene.get(), f, jitter, mode, t);
+    const RawResult o = tile(scene.get(), f, jitter, mode, t, mask);
     rays.fetch_add(o.rays, std::memory_order_relaxed);
     hits.fetch_add(o.hits, std::memory_order_relaxed);
   });

@@ -2,12 +2,14 @@
 // Raw Embree over the solver's own ray grid: the speed limit the solver is measured against.
 //
 // It uses the solver's own frame and phase-1 grid (solver/ray_frame.hpp: launch disc, pixel count, jittered
-// origins, 16x16-pixel tiles, 4x4-pixel rtcIntersect16 packets, pixels outside the disc skipped); bench_rays
-// still checks that it casts exactly as many rays as the solver's uniform pass (max_depth 0).
+// origins, 16x16-pixel tiles, 4x4-pixel rtcIntersect16 packets, pixels outside the disc skipped, and with a
+// footprint the packets it rules out); bench_rays still checks that it casts exactly as many rays as the solver's
+// uniform first-hit pass (max_depth 0).
 #include <Eigen/Core>
 #include <cstdint>
 
 #include "geometry/scene.hpp"
+#include "solver/footprint.hpp"
 
 namespace facetray::bench {
 
@@ -22,7 +24,8 @@ struct RawResult {
 };
 
 // One direction's phase-1 grid; pixel and seed as in RayPassInput. parallel = TBB over the tiles, as the solver.
+// footprint: cast only the packets its mask keeps, as the solver does (nullptr: the whole disc).
 RawResult raw_pass(const Scene& scene, const Eigen::Vector3d& dir, double pixel, uint64_t seed, bool jitter,
-                   RawMode mode, bool parallel);
+                   RawMode mode, bool parallel, const Footprint* footprint = nullptr);
 
 }  // namespace facetray::bench

@@ -39,14 +39,16 @@ inline constexpr double kTanPi8 = 0.41421356237309503;
 // x = y = 0 gives num = 0 over this instead of 0 / 0; any den > 0 is at least this, so max() leaves it alone.
 inline constexpr double kTiny = std::numeric_limits<double>::denorm_min();
 
-// Estrin's scheme: short dependency chains, since every query waits on two of these. T is double or __m128d;
-// c[k] is coefficient k as a T.
+// Estrin's scheme: short dependency chains, since every query waits on two of these. T is double, __m128d or
+// __m256d; c[k] is coefficient k as a T.
+// By reference and out-parameter: with T = __m256d this template is not itself AVX code (it is always inlined into
+// AVX code), and passing 32-byte vectors by value outside AVX code would change the call ABI.
 template <class T>
-FACETRAY_ALWAYS_INLINE T atan_small(T t, const T* c) {
+FACETRAY_ALWAYS_INLINE void atan_small(const T& t, const T* c, T& out) {
   const T s = t * t, s2 = s * s, s4 = s2 * s2;
   const T p = (c[0] + c[1] * s) + (c[2] + c[3] * s) * s2 + ((c[4] + c[5] * s) + (c[6] + c[7] * s) * s2) * s4 +
               c[8] * (s4 * s4);
-  return t + t * s * p;
+  out = t + t * s * p;
 }
 
 #if FACETRAY_SSE2
@@ -70,7 +72,8 @@ inline double fast_atan2(double y, double x) {
   const bool upper = lo > kTanPi8 * hi;
   const double num = upper ? lo - hi : lo;
   const double den = std::max(upper ? hi + lo : hi, kTiny);
-  const double p = atan_small(num / den, kAtanCoef);
+  double p;
+  atan_small(num / den, kAtanCoef, p);
   // x < 0 by its sign bit, so x = -0 counts as negative, as in std::atan2: atan2 = pi - (the angle for |x|).
   const bool west = std::signbit(x);
   const bool flip = steep != west;                                            // S = -1
@@ -91,7 +94,8 @@ FACETRAY_ALWAYS_INLINE __m128d fast_atan2(__m128d y, __m128d x) {
   const __m128d num = lo - _mm_and_pd(upper, hi);                             // lo - hi or lo - 0
   const __m128d den = _mm_max_pd(hi + _mm_and_pd(upper, lo), lane(kLaneTiny));  // hi + lo or hi + 0
   const __m128d* coef = reinterpret_cast<const __m128d*>(kAtanLanes[kLaneCoef]);
-  const __m128d p = atan_small(num / den, coef);
+  __m128d p;
+  atan_small(num / den, coef, p);
   const __m128d west = _mm_and_pd(x, sign);               // the sign bit of x
   const __m128d flip = _mm_xor_pd(_mm_and_pd(steep, sign), west);
   const __m128d base = _mm_xor_pd(_mm_and_pd(upper, lane(kLanePi4)), flip) +
@@ -99,6 +103,36 @@ FACETRAY_ALWAYS_INLINE __m128d fast_atan2(__m128d y, __m128d x) {
   const __m128d wpi = _mm_and_pd(_mm_cmplt_pd(_mm_or_pd(west, lane(kLaneOne)), _mm_setzero_pd()), lane(kLanePi));
   const __m128d r = (base + wpi) + _mm_xor_pd(p, flip);  // >= +0
   return _mm_or_pd(r, _mm_and_pd(y, sign));  // r >= +0: copysign is an OR
+}
+#endif
+
+#if FACETRAY_AVX_DISPATCH
+namespace detail {
+[[gnu::target("avx")]] FACETRAY_ALWAYS_INLINE __m256d lane4(int k) { return _mm256_broadcast_sd(kAtanLanes[k]); }
+}  // namespace detail
+
+// The same steps four lanes at a time (for batches, on CPUs with AVX): each lane equals the SSE2 version's.
+[[gnu::target("avx")]] FACETRAY_ALWAYS_INLINE __m256d fast_atan2(__m256d y, __m256d x) {
+  using namespace detail;
+  const __m256d sign = lane4(kLaneSign);
+  const __m256d ax = _mm256_andnot_pd(sign, x), ay = _mm256_andnot_pd(sign, y);
+  const __m256d steep = _mm256_cmp_pd(ay, ax, _CMP_GT_OS);
+  const __m256d lo = _mm256_min_pd(ax, ay), hi = _mm256_max_pd(ax, ay);
+  const __m256d upper = _mm256_cmp_pd(lo, lane4(kLaneTanPi8) * hi, _CMP_GT_OS);
+  const __m256d num = lo - _mm256_and_pd(upper, hi);
+  const __m256d den = _mm256_max_pd(hi + _mm256_and_pd(upper, lo), lane4(kLaneTiny));
+  __m256d coef[9];
+  for (int k = 0; k < 9; ++k) coef[k] = lane4(kLaneCoef + k);
+  __m256d p;
+  atan_small(num / den, coef, p);
+  const __m256d west = _mm256_and_pd(x, sign);
+  const __m256d flip = _mm256_xor_pd(_mm256_and_pd(steep, sign), west);
+  const __m256d base = _mm256_xor_pd(_mm256_and_pd(upper, lane4(kLanePi4)), flip) +
+                       _mm256_xor_pd(_mm256_and_pd(steep, lane4(kLanePi2)), west);
+  const __m256d wpi = _mm256_and_pd(_mm256_cmp_pd(_mm256_or_pd(west, lane4(kLaneOne)), _mm256_setzero_pd(), _CMP_LT_OS),
+                                    lane4(kLanePi));
+  const __m256d r = (base + wpi) + _mm256_xor_pd(p, flip);
+  return _mm256_or_pd(r, _mm256_and_pd(y, sign));
 }
 #endif
 

@@ -105,6 +105,39 @@ class GridLookup {
 #endif
   }
 
+#if FACETRAY_AVX_DISPATCH
+  // The cells of four directions d[0, 12) (row-major), one per lane, each bit for bit what bilinear() gives:
+  // node[k] and the weight w[c][k] of corner c of direction k. False, leaving them unset, if any direction needs
+  // prepare()'s slow path (zero, non-finite, or squares out of range): the caller takes bilinear() for those.
+  [[gnu::target("avx")]] FACETRAY_ALWAYS_INLINE bool bilinear4(const double* d, int node[4], double w[4][4]) const {
+    const __m256d x = _mm256_set_pd(d[9], d[6], d[3], d[0]);
+    const __m256d y = _mm256_set_pd(d[10], d[7], d[4], d[1]);
+    const __m256d z = _mm256_set_pd(d[11], d[8], d[5], d[2]);
+    const __m256d hh = x * x + y * y, rr = hh + z * z;
+    const __m256d in_range = _mm256_and_pd(_mm256_cmp_pd(rr, _mm256_set1_pd(0x1p-1000), _CMP_GE_OQ),
+                                           _mm256_cmp_pd(rr, _mm256_set1_pd(0x1p1000), _CMP_LE_OQ));
+    if (_mm256_movemask_pd(in_range) != 0xF) [[unlikely]] return false;
+    const __m256d gx = fast_atan2(y, x) * _mm256_broadcast_sd(scale_) + _mm256_broadcast_sd(offset_);
+    const __m256d gy = fast_atan2(z, _mm256_sqrt_pd(hh)) * _mm256_broadcast_sd(scale_ + 1) +
+                       _mm256_broadcast_sd(offset_ + 1);
+    const __m128i tx = _mm256_cvttpd_epi32(gx), ty = _mm256_cvttpd_epi32(gy);
+    const __m128i i = _mm_min_epi32(tx, _mm_set1_epi32(n_az_ - 2)), j = _mm_min_epi32(ty, _mm_set1_epi32(n_el_ - 2));
+    // At most 36,001 x 18,001 nodes (kMinGridStepDeg): the flat index fits an int.
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(node), _mm_add_epi32(_mm_mullo_epi32(j, _mm_set1_epi32(n_az_)), i));
+    const __m256d one = _mm256_set1_pd(1.0), zero = _mm256_setzero_pd();
+    const __m256d cx = _mm256_min_pd(_mm256_cvtepi32_pd(tx), _mm256_broadcast_sd(last_cell_));
+    const __m256d cy = _mm256_min_pd(_mm256_cvtepi32_pd(ty), _mm256_broadcast_sd(last_cell_ + 1));
+    const __m256d fx = _mm256_min_pd(_mm256_max_pd(gx - cx, zero), one);
+    const __m256d fy = _mm256_min_pd(_mm256_max_pd(gy - cy, zero), one);
+    const __m256d ux = one - fx, uy = one - fy;
+    _mm256_storeu_pd(w[0], ux * uy);
+    _mm256_storeu_pd(w[1], fx * uy);
+    _mm256_storeu_pd(w[2], ux * fy);
+    _mm256_storeu_pd(w[3], fx * fy);
+    return true;
+  }
+#endif
+
   // Cell index and fraction of coordinate x > -1 on nodes 0..n_nodes-1 (n_nodes >= 2), both clamped.
   static void locate(double x, int n_nodes, int& i, double& f) {
     i = std::min(static_cast<int>(x), n_nodes - 2);  // truncation: floor, then clamped to cell 0

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "tables/cell_sums.hpp"
 #include "tables/table.hpp"
@@ -170,24 +171,6 @@ FACETRAY_ALWAYS_INLINE void record_values(const GridLookup& g, const NodeRecord*
   bilinear_values<cells::Sse2, First, Count>(g, rec, dir, out);
 }
 
-// n directions of (n,3) row-major dirs in either mode; store(k, values) receives the Count slots of direction k.
-template <int First, int Count, class Store>
-void record_batch(const GridLookup& g, const NodeRecord* rec, Interpolation mode, const double* dirs, size_t n,
-                  Store store) {
-  if (mode != Interpolation::bilinear) {
-    double v[Count];
-    for (size_t k = 0; k < n; ++k) {
-      bicubic_values<First, Count>(g, rec, {dirs[3 * k], dirs[3 * k + 1], dirs[3 * k + 2]}, v);
-      store(k, v);
-    }
-    return;
-  }
-#if FACETRAY_AVX_DISPATCH
-  if (g.avx()) return bilinear_batch_avx<First, Count>(g, rec, dirs, n, store);
-#endif
-  bilinear_batch<cells::Sse2, First, Count>(g, rec, dirs, n, store);
-}
-
 // out[0, 3) = v[S, S + 3), loading v by the slot pairs (even first slot) the sums stored it in: a load across two
 // of those stores could not be store-forwarded and would stall the next direction.
 template <int S>
@@ -201,6 +184,135 @@ FACETRAY_ALWAYS_INLINE void put3(const double* v, double* out) {
 #else
   std::copy(v + S, v + S + 3, out);
 #endif
+}
+
+// Where a batch writes: out[m] receives slots First + 3m .. First + 3m + 2 of each direction, (n,3) row-major;
+// lit (if not null, and slot 12 is asked for) receives slot 12.
+template <int First, int Count>
+struct BatchOut {
+  double* out[Count / 3];
+  double* lit;
+  FACETRAY_ALWAYS_INLINE void put(size_t k, const double* v) const {
+    [&]<int... M>(std::integer_sequence<int, M...>) {
+      (put3<3 * M>(v, out[M] + 3 * k), ...);
+    }(std::make_integer_sequence<int, Count / 3>{});
+    if constexpr (Count % 3 == 1)
+      if (lit) lit[k] = v[Count - 1];
+  }
+};
+
+#if FACETRAY_AVX_DISPATCH
+// out[0, 3) = slots S, S + 1, S + 2 of the quads q (slot s is lane s % 4 of q[s / 4]), two stores from registers.
+template <int S>
+[[gnu::target("avx")]] FACETRAY_ALWAYS_INLINE void store3(const __m256d* q, double* out) {
+  constexpr int a = S / 4;
+  if constexpr (S % 4 == 0) {
+    _mm_storeu_pd(out, _mm256_castpd256_pd128(q[a]));
+    _mm_store_sd(out + 2, _mm256_extractf128_pd(q[a], 1));
+  } else if constexpr (S % 4 == 1) {
+    _mm_storeh_pd(out, _mm256_castpd256_pd128(q[a]));
+    _mm_storeu_pd(out + 1, _mm256_extractf128_pd(q[a], 1));
+  } else if constexpr (S % 4 == 2) {
+    _mm_storeu_pd(out, _mm256_extractf128_pd(q[a], 1));
+    _mm_store_sd(out + 2, _mm256_castpd256_pd128(q[a + 1]));
+  } else {
+    _mm_storeh_pd(out, _mm256_extractf128_pd(q[a], 1));
+    _mm_storeu_pd(out + 1, _mm256_castpd256_pd128(q[a + 1]));
+  }
+}
+
+// Slots [First, First + Count) of the cell with node records r and weights w (all lanes equal), summed as
+// cells::Avx sums them, stored from registers into direction k of o.
+template <int First, int Count>
+[[gnu::target("avx")]] FACETRAY_ALWAYS_INLINE void sum_put_avx(const float* const r[4], const __m256d w[4],
+                                                              const BatchOut<First, Count>& o, size_t k) {
+  constexpr int kQ0 = First / 4, kQ1 = (First + Count - 1) / 4;  // the quads holding the asked-for slots
+  __m256d q[4];
+  if constexpr (kQ0 <= 0 && 0 <= kQ1) q[0] = cells::quad_sum<0>(r, w);
+  if constexpr (kQ0 <= 1 && 1 <= kQ1) q[1] = cells::quad_sum<1>(r, w);
+  if constexpr (kQ0 <= 2 && 2 <= kQ1) q[2] = cells::quad_sum<2>(r, w);
+  if constexpr (kQ0 <= 3 && 3 <= kQ1) q[3] = cells::quad_sum<3>(r, w);
+  [&]<int... M>(std::integer_sequence<int, M...>) __attribute__((target("avx"), always_inline)) {
+    (store3<First + 3 * M>(q, o.out[M] + 3 * k), ...);
+  }(std::make_integer_sequence<int, Count / 3>{});
+  if constexpr (Count % 3 == 1)
+    if (o.lit) _mm_store_sd(o.lit + k, _mm256_castpd256_pd128(q[3]));
+}
+
+// The bilinear batch with AVX: four directions' cells at a time (GridLookup::bilinear4), their records prefetched
+// kAhead blocks before they are summed, and the sums stored from registers straight into the outputs. A block
+// with a direction bilinear4 does not take, and the last n % 4 directions, go one by one. Equal to the single
+// queries to the bit.
+template <int First, int Count>
+[[gnu::target("avx"), gnu::flatten, gnu::noinline]] void block_batch_avx(const GridLookup& g, const NodeRecord* rec,
+                                                                         const double* dirs, size_t n,
+                                                                         const BatchOut<First, Count>& o) {
+  constexpr int kAhead = 3;  // 12 directions, over 100 ns of work: covers an L3 or most of a memory latency
+  struct Block {
+    int node[4];
+    double w[4][4];
+    bool ok;
+  };
+  Block ring[kAhead + 1];
+  const size_t up = static_cast<size_t>(g.n_az()), blocks = n / 4;
+  auto one = [&](size_t k) __attribute__((target("avx"), always_inline)) {
+    double v[Count];
+    bilinear_values<cells::Avx, First, Count>(g, rec, {dirs[3 * k], dirs[3 * k + 1], dirs[3 * k + 2]}, v);
+    o.put(k, v);
+  };
+  auto cells = [&](size_t b) __attribute__((target("avx"), always_inline)) {
+    Block& c = ring[b % (kAhead + 1)];
+    c.ok = g.bilinear4(dirs + 12 * b, c.node, c.w);
+    if (c.ok)
+      for (int l = 0; l < 4; ++l) {
+        const NodeRecord* r = rec + c.node[l];
+        __builtin_prefetch(r);
+        __builtin_prefetch(r + 1);
+        __builtin_prefetch(r + up);
+        __builtin_prefetch(r + up + 1);
+      }
+  };
+  for (size_t b = 0; b < std::min<size_t>(blocks, kAhead); ++b) cells(b);
+  for (size_t b = 0; b < blocks; ++b) {
+    if (b + kAhead < blocks) cells(b + kAhead);
+    const Block& c = ring[b % (kAhead + 1)];
+    if (!c.ok) [[unlikely]] {
+      for (size_t k = 4 * b; k < 4 * b + 4; ++k) one(k);
+      continue;
+    }
+    for (int l = 0; l < 4; ++l) {
+      const size_t k = 4 * b + l, node = static_cast<size_t>(c.node[l]);
+      const float* const r[4] = {rec[node].v, rec[node + 1].v, rec[node + up].v, rec[node + up + 1].v};
+      const __m256d w[4] = {_mm256_broadcast_sd(&c.w[0][l]), _mm256_broadcast_sd(&c.w[1][l]),
+                            _mm256_broadcast_sd(&c.w[2][l]), _mm256_broadcast_sd(&c.w[3][l])};
+      sum_put_avx<First, Count>(r, w, o, k);
+    }
+  }
+  for (size_t k = 4 * blocks; k < n; ++k) one(k);
+}
+#endif
+
+// n directions of (n,3) row-major dirs in either mode, into o.
+template <int First, int Count>
+void record_batch(const GridLookup& g, const NodeRecord* rec, Interpolation mode, const double* dirs, size_t n,
+                  const BatchOut<First, Count>& o) {
+  auto store = [&o](size_t k, const double* v) { o.put(k, v); };
+  if (mode != Interpolation::bilinear) {
+    double v[Count];
+    for (size_t k = 0; k < n; ++k) {
+      bicubic_values<First, Count>(g, rec, {dirs[3 * k], dirs[3 * k + 1], dirs[3 * k + 2]}, v);
+      store(k, v);
+    }
+    return;
+  }
+#if FACETRAY_AVX_DISPATCH
+  // Below two blocks the four-lane cells have nothing to gain (and single C API queries come this way).
+  if (g.avx()) {
+    if (n >= 8) return block_batch_avx<First, Count>(g, rec, dirs, n, o);
+    return bilinear_batch_avx<First, Count>(g, rec, dirs, n, store);
+  }
+#endif
+  bilinear_batch<cells::Sse2, First, Count>(g, rec, dirs, n, store);
 }
 
 Wrench wrench_of(const double* v) { return {{v[0], v[1], v[2]}, {v[3], v[4], v[5]}}; }
@@ -232,23 +344,15 @@ SrpDrag Table::srp_drag(const Eigen::Vector3d& dir) const {
 }
 
 void Table::wrench_batch(bool drag, const double* dirs, size_t n, double* force, double* torque) const {
-  auto store = [force, torque](size_t k, const double* v) {
-    put3<0>(v, force + 3 * k);
-    put3<3>(v, torque + 3 * k);
-  };
-  if (drag) record_batch<NodeRecord::kDrag, 6>(lookup_, records_.data(), interpolation_, dirs, n, store);
-  else record_batch<NodeRecord::kSrp, 6>(lookup_, records_.data(), interpolation_, dirs, n, store);
+  const NodeRecord* rec = records_.data();
+  if (drag) record_batch<NodeRecord::kDrag, 6>(lookup_, rec, interpolation_, dirs, n, {{force, torque}, nullptr});
+  else record_batch<NodeRecord::kSrp, 6>(lookup_, rec, interpolation_, dirs, n, {{force, torque}, nullptr});
 }
 
 void Table::srp_drag_batch(const double* dirs, size_t n, double* srp_force, double* srp_torque, double* drag_force,
                            double* drag_torque, double* lit_area) const {
-  record_batch<0, 13>(lookup_, records_.data(), interpolation_, dirs, n, [&](size_t k, const double* v) {
-    put3<0>(v, srp_force + 3 * k);
-    put3<3>(v, srp_torque + 3 * k);
-    put3<6>(v, drag_force + 3 * k);
-    put3<9>(v, drag_torque + 3 * k);
-    if (lit_area) lit_area[k] = v[12];
-  });
+  record_batch<0, 13>(lookup_, records_.data(), interpolation_, dirs, n,
+                      {{srp_force, srp_torque, drag_force, drag_torque}, lit_area});
 }
 
 void Table::sample(const Eigen::Vector3d& dir, const size_t* planes, int count, double* out) const {

@@ -158,6 +158,69 @@ TEST(FastAtan2, WithinStatedBoundOfStdAtan2) {
     }
 }
 
+#if FACETRAY_AVX_DISPATCH
+// Four lanes of the AVX version for the given inputs (compiled for AVX whatever the build's baseline).
+[[gnu::target("avx")]] void fast_atan2_four(const double* y, const double* x, double* r) {
+  _mm256_storeu_pd(r, fast_atan2(_mm256_loadu_pd(y), _mm256_loadu_pd(x)));
+}
+
+TEST(FastAtan2, FourLaneVersionEqualsScalarToTheBit) {
+  if (!__builtin_cpu_supports("avx")) GTEST_SKIP() << "CPU without AVX";
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> g;
+  std::uniform_real_distribution<double> decade(-300, 300);
+  const double t8 = std::tan(M_PI / 8);
+  for (int k = 0; k < 200000; ++k) {
+    double y[4], x[4], r[4];
+    for (int l = 0; l < 4; ++l) {
+      y[l] = g(rng) * std::pow(10.0, decade(rng) / 10), x[l] = g(rng);
+      switch ((k + l) % 6) {
+        case 1: x[l] = (k % 2 ? -0.0 : 0.0), y[l] = (l % 2 ? 0.0 : -0.0); break;  // signed zeros
+        case 2: x[l] = y[l] * (l % 2 ? -1 : 1); break;                            // 45 deg
+        case 3: x[l] = y[l] / (t8 * (1 + 1e-15 * g(rng))); break;                 // the tan(pi/8) switch
+        case 4: y[l] = 5e-324 * (l % 2 ? -1 : 1); break;                          // subnormal
+      }
+    }
+    fast_atan2_four(y, x, r);
+    for (int l = 0; l < 4; ++l) {
+      const double s = fast_atan2(y[l], x[l]);
+      ASSERT_EQ(std::memcmp(&r[l], &s, sizeof s), 0) << y[l] << " " << x[l];
+    }
+  }
+}
+#endif
+
+TEST(TableLookup, BatchBlocksEqualSingleQueriesAndTheField) {
+  // Batches run four directions a lane each (AVX) and fall back to one at a time for a block holding a degenerate
+  // direction and for the last n % 4: every length, and a degenerate direction at every position, must give the
+  // single queries' numbers, NaN only in the degenerate rows, and the bilinear field (exact on this table).
+  const Table t(bilinear_table(7.5, 6.0));
+  const auto pool = random_directions(40, 77);
+  for (size_t n = 0; n <= 37; ++n)
+    for (size_t bad = 0; bad <= n; ++bad) {  // bad == n: none
+      std::vector<Eigen::Vector3d> dirs(pool.begin(), pool.begin() + n);
+      if (bad < n) dirs[bad] = bad % 2 ? Eigen::Vector3d(kNaN, 0, 1) : Eigen::Vector3d::Zero();
+      std::vector<double> in;
+      for (const auto& d : dirs) in.insert(in.end(), {d.x(), d.y(), d.z()});
+      std::vector<double> o(13 * n + 1), s(12 * n + 1);
+      t.srp_drag_batch(in.data(), n, &o[0], &o[3 * n], &o[6 * n], &o[9 * n], &o[12 * n]);
+      t.srp_batch(in.data(), n, &s[0], &s[3 * n]);
+      t.drag_batch(in.data(), n, &s[6 * n], &s[9 * n]);
+      for (size_t k = 0; k < n; ++k) {
+        const std::vector<double> single = all_channels(t.srp_drag(dirs[k]));
+        double az, el;
+        reference_angles(dirs[k], az, el);
+        for (int c = 0; c < 13; ++c) {
+          const double got = c < 12 ? o[3 * n * (c / 3) + 3 * k + c % 3] : o[12 * n + k];
+          ASSERT_EQ(std::memcmp(&got, &single[c], sizeof got), 0) << "n " << n << " k " << k << " slot " << c;
+          if (c < 12) ASSERT_EQ(std::memcmp(&s[3 * n * (c / 3) + 3 * k + c % 3], &got, sizeof got), 0);
+          if (k == bad) ASSERT_TRUE(std::isnan(got));
+          else ASSERT_NEAR(got, field(c)(az, el), 4e-15 * field(c).slope() + 1e-12) << "n " << n << " k " << k;
+        }
+      }
+    }
+}
+
 TEST(TableLookup, BilinearFieldReproducedExactly) {
   // A square and a non-square grid whose steps are not powers of two.
   for (const auto& [az_step, el_step] : {std::pair{10.0, 10.0}, std::pair{7.5, 6.0}}) {

@@ -29,6 +29,9 @@ target_include_directories(facetray_runtime PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(facetray_runtime PUBLIC Eigen3::Eigen OpenEXR::OpenEXR)
+# No fused multiply-add contraction: the AVX-512 query kernels (target attribute, FMA available) must round like
+# the SSE2 ones, so that results do not depend on the CPU (docs/runtime.md, "Speed").
+target_compile_options(facetray_runtime PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>)
 configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/facetray/version.hpp @ONLY)
 
 if(NOT FACETRAY_RUNTIME_ONLY)

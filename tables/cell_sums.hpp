@@ -1,7 +1,9 @@
 #pragma once
 // How one bilinear cell's four node records are summed (internal to tables/interpolate.cpp). Every variant sums
 // slot k as (w0 a + w1 b) + (w2 c + w3 d) in double, the float slots converted exactly, so all agree to the bit:
-// plain C++; SSE2, two slots per instruction (x86-64 baseline); AVX, four, chosen at run time by GridLookup::avx().
+// plain C++; SSE2, two slots per instruction (x86-64 baseline); AVX, four, chosen at run time by GridLookup::avx();
+// AVX-512F, eight, for single queries, chosen by GridLookup::avx512(). No FMA anywhere (CMakeLists.txt: no
+// contraction either), so the rounding is the same.
 #include <algorithm>
 #include <utility>
 
@@ -97,6 +99,28 @@ struct Avx {
     const __m256d w[4] = {_mm256_set1_pd(c.w[0]), _mm256_set1_pd(c.w[1]), _mm256_set1_pd(c.w[2]),
                           _mm256_set1_pd(c.w[3])};
     quad_sums<First, Count>(r, w, out, std::make_integer_sequence<int, (First + Count - 1) / 4 - First / 4 + 1>{});
+  }
+};
+
+// Slots [First, First + Count) eight at a time (AVX-512F; 4 <= Count <= 16 and First + 8 * halves <= 16, so every
+// load stays in the record), summed as pair_sum sums them; the last half's unasked lanes are masked off the store.
+struct Avx512 {
+  template <int First, int Count>
+  [[gnu::target("avx512f")]] static inline void sum(const GridLookup& g, const NodeRecord* rec, const BilinearCell& c,
+                                                    double* out) {
+    constexpr int halves = (Count + 7) / 8;
+    static_assert(Count >= 4 && First + 8 * halves <= 16, "slot range not supported");
+    const float* r[4];
+    node_records(g, rec, c, r);
+    const __m512d w[4] = {_mm512_set1_pd(c.w[0]), _mm512_set1_pd(c.w[1]), _mm512_set1_pd(c.w[2]),
+                          _mm512_set1_pd(c.w[3])};
+    for (int h = 0; h < halves; ++h) {
+      __m512d p[4];
+      for (int n = 0; n < 4; ++n) p[n] = _mm512_mul_pd(w[n], _mm512_cvtps_pd(_mm256_loadu_ps(r[n] + First + 8 * h)));
+      const __m512d v = _mm512_add_pd(_mm512_add_pd(p[0], p[1]), _mm512_add_pd(p[2], p[3]));
+      const int lanes = std::min(8, Count - 8 * h);
+      _mm512_mask_storeu_pd(out + 8 * h, static_cast<__mmask8>((1u << lanes) - 1), v);
+    }
   }
 };
 #endif

@@ -38,12 +38,16 @@ class GridLookup {
 #if FACETRAY_AVX_DISPATCH
     __builtin_cpu_init();
     avx_ = __builtin_cpu_supports("avx") && !std::getenv("FACETRAY_NO_AVX");
+    avx512_ = avx_ && __builtin_cpu_supports("avx512f") && !std::getenv("FACETRAY_NO_AVX512");
 #endif
   }
 
   // Whether queries sum with the AVX kernels: x86-64 CPUs with AVX, unless the environment variable
   // FACETRAY_NO_AVX was set when the table was made. The numbers are the same to the bit either way.
   bool avx() const { return avx_; }
+  // Whether single queries sum eight slots at a time (AVX-512F CPUs, unless FACETRAY_NO_AVX or
+  // FACETRAY_NO_AVX512 was set when the table was made); again the same numbers to the bit.
+  bool avx512() const { return avx512_; }
 
   int n_az() const { return n_az_; }
   int n_el() const { return n_el_; }
@@ -195,6 +199,7 @@ class GridLookup {
   double offset_[2] = {0, 0};
   double last_cell_[2] = {0, 0};  // n_az - 2, n_el - 2
   bool avx_ = false;
+  bool avx512_ = false;
 };
 
 }  // namespace facetray

@@ -151,6 +151,16 @@ template <int First, int Count>
   bilinear_values<cells::Avx, First, Count>(g, rec, dir, out);
 }
 
+// Single queries on AVX-512F CPUs: half the sums' micro-ops of the AVX kernel, which lets more of the next query
+// enter the scheduler while this one waits on its chain (docs/performance.md F5).
+template <int First, int Count>
+[[gnu::target("avx512f"), gnu::flatten, gnu::noinline]] void bilinear_values_avx512(const GridLookup& g,
+                                                                                   const NodeRecord* rec,
+                                                                                   const Eigen::Vector3d& dir,
+                                                                                   double* out) {
+  bilinear_values<cells::Avx512, First, Count>(g, rec, dir, out);
+}
+
 template <int First, int Count, class Store>
 [[gnu::target("avx"), gnu::flatten, gnu::noinline]] void bilinear_batch_avx(const GridLookup& g,
                                                                             const NodeRecord* rec, const double* dirs,
@@ -165,8 +175,10 @@ FACETRAY_ALWAYS_INLINE void record_values(const GridLookup& g, const NodeRecord*
                                           const Eigen::Vector3d& dir, double* out) {
   if (mode != Interpolation::bilinear) return bicubic_values<First, Count>(g, rec, dir, out);
 #if FACETRAY_AVX_DISPATCH
-  if constexpr (Count >= 4)  // lit_area alone: one slot, nothing for four lanes to do
+  if constexpr (Count >= 4) {  // lit_area alone: one slot, nothing for four lanes to do
+    if (g.avx512()) return bilinear_values_avx512<First, Count>(g, rec, dir, out);
     if (g.avx()) return bilinear_values_avx<First, Count>(g, rec, dir, out);
+  }
 #endif
   bilinear_values<cells::Sse2, First, Count>(g, rec, dir, out);
 }
@@ -306,7 +318,12 @@ void record_batch(const GridLookup& g, const NodeRecord* rec, Interpolation mode
     return;
   }
 #if FACETRAY_AVX_DISPATCH
-  // Below two blocks the four-lane cells have nothing to gain (and single C API queries come this way).
+  if (n == 1 && g.avx512()) {  // a single C API query: the single-query kernel
+    double v[Count];
+    record_values<First, Count>(g, rec, mode, {dirs[0], dirs[1], dirs[2]}, v);
+    return o.put(0, v);
+  }
+  // Below two blocks the four-lane cells have nothing to gain.
   if (g.avx()) {
     if (n >= 8) return block_batch_avx<First, Count>(g, rec, dirs, n, o);
     return bilinear_batch_avx<First, Count>(g, rec, dirs, n, store);

@@ -267,32 +267,42 @@ TEST(TableLookup, CellEqualsPlainReference) {
 }
 
 TEST(TableLookup, AvxAndSse2KernelsAgreeToTheBit) {
-  // FACETRAY_NO_AVX makes tables built while it is set sum with the SSE2 (or plain C++) kernels. On a CPU without
-  // AVX both tables use those, and the test compares a kernel with itself.
+  // FACETRAY_NO_AVX makes tables built while it is set sum with the SSE2 (or plain C++) kernels, FACETRAY_NO_AVX512
+  // with the AVX ones. On a CPU without AVX-512 (or AVX) two of the tables use the same kernels, and the test
+  // compares a kernel with itself.
   ::setenv("FACETRAY_NO_AVX", "1", 1);
   EXPECT_FALSE(GridLookup(Grid{2.0, 3.0}).avx());
-  const Table plain(test::smooth_table(2.0, 3.0));
+  EXPECT_FALSE(GridLookup(Grid{2.0, 3.0}).avx512());
+  const Table sse2(test::smooth_table(2.0, 3.0));
   ::unsetenv("FACETRAY_NO_AVX");
+  ::setenv("FACETRAY_NO_AVX512", "1", 1);
+  EXPECT_FALSE(GridLookup(Grid{2.0, 3.0}).avx512());
+  const Table avx(test::smooth_table(2.0, 3.0));
+  ::unsetenv("FACETRAY_NO_AVX512");
   const Table fast(test::smooth_table(2.0, 3.0));
   auto dirs = random_directions(3000, 41);
   for (const auto& s : special_directions()) dirs.push_back(s);
   std::vector<double> in;
   for (const auto& d : dirs) in.insert(in.end(), {d.x(), d.y(), d.z()});
   const size_t n = dirs.size();
-  std::vector<double> a(12 * n), b(12 * n);
-  plain.srp_drag_batch(in.data(), n, &a[0], &a[3 * n], &a[6 * n], &a[9 * n]);
-  fast.srp_drag_batch(in.data(), n, &b[0], &b[3 * n], &b[6 * n], &b[9 * n]);
-  ASSERT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)), 0);
-  plain.srp_batch(in.data(), n, &a[0], &a[3 * n]);
-  fast.srp_batch(in.data(), n, &b[0], &b[3 * n]);
-  plain.drag_batch(in.data(), n, &a[6 * n], &a[9 * n]);
-  fast.drag_batch(in.data(), n, &b[6 * n], &b[9 * n]);
-  ASSERT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)), 0);
-  for (const auto& d : dirs) {
-    const std::vector<double> p = all_channels(plain.srp_drag(d)), f = all_channels(fast.srp_drag(d));
-    ASSERT_EQ(std::memcmp(p.data(), f.data(), p.size() * sizeof(double)), 0) << d.transpose();
-    ASSERT_EQ(plain.srp(d).torque, fast.srp(d).torque);
-    ASSERT_EQ(plain.drag(d).force, fast.drag(d).force);
+  for (const Table* slow : {&sse2, &avx}) {
+    std::vector<double> a(12 * n), b(12 * n);
+    slow->srp_drag_batch(in.data(), n, &a[0], &a[3 * n], &a[6 * n], &a[9 * n]);
+    fast.srp_drag_batch(in.data(), n, &b[0], &b[3 * n], &b[6 * n], &b[9 * n]);
+    ASSERT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)), 0);
+    slow->srp_batch(in.data(), n, &a[0], &a[3 * n]);
+    fast.srp_batch(in.data(), n, &b[0], &b[3 * n]);
+    slow->drag_batch(in.data(), n, &a[6 * n], &a[9 * n]);
+    fast.drag_batch(in.data(), n, &b[6 * n], &b[9 * n]);
+    ASSERT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)), 0);
+    for (const auto& d : dirs) {
+      const std::vector<double> p = all_channels(slow->srp_drag(d)), f = all_channels(fast.srp_drag(d));
+      ASSERT_EQ(std::memcmp(p.data(), f.data(), p.size() * sizeof(double)), 0) << d.transpose();
+      ASSERT_EQ(slow->srp(d).force, fast.srp(d).force);
+      ASSERT_EQ(slow->srp(d).torque, fast.srp(d).torque);
+      ASSERT_EQ(slow->drag(d).force, fast.drag(d).force);
+      ASSERT_EQ(slow->drag(d).torque, fast.drag(d).torque);
+    }
   }
 }
 

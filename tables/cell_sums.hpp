@@ -102,24 +102,43 @@ struct Avx {
   }
 };
 
-// Slots [First, First + Count) eight at a time (AVX-512F; 4 <= Count <= 16 and First + 8 * halves <= 16, so every
-// load stays in the record), summed as pair_sum sums them; the last half's unasked lanes are masked off the store.
+// out[0, Lanes) = the first Lanes lanes of v: one 64-byte store for all eight, else 32-, 16- and 8-byte stores as
+// the AVX kernel makes them. Not a masked store: the readers load slot pairs, and a masked store does not forward
+// to them (measured: srp() 25 ns with these stores, 37 ns with a masked one).
+template <int Lanes>
+[[gnu::target("avx512f")]] FACETRAY_ALWAYS_INLINE void store_lanes(__m512d v, double* out) {
+  static_assert(Lanes >= 4 && Lanes <= 8, "lane count not supported");
+  if constexpr (Lanes == 8) return _mm512_storeu_pd(out, v);
+  _mm256_storeu_pd(out, _mm512_castpd512_pd256(v));
+  const __m256d hi = _mm512_extractf64x4_pd(v, 1);
+  if constexpr (Lanes == 6 || Lanes == 7) _mm_storeu_pd(out + 4, _mm256_castpd256_pd128(hi));
+  if constexpr (Lanes == 5) _mm_store_sd(out + 4, _mm256_castpd256_pd128(hi));
+  if constexpr (Lanes == 7) _mm_store_sd(out + 6, _mm256_extractf128_pd(hi, 1));
+}
+
+// Slots First + 8H .. First + 8H + 7 of the four nodes, summed as pair_sum sums them, eight lanes at a time.
+template <int First, int H>
+[[gnu::target("avx512f")]] FACETRAY_ALWAYS_INLINE __m512d oct_sum(const float* const r[4], const __m512d w[4]) {
+  __m512d p[4];
+  for (int n = 0; n < 4; ++n) p[n] = _mm512_mul_pd(w[n], _mm512_cvtps_pd(_mm256_loadu_ps(r[n] + First + 8 * H)));
+  return _mm512_add_pd(_mm512_add_pd(p[0], p[1]), _mm512_add_pd(p[2], p[3]));
+}
+
+// Slots [First, First + Count) eight at a time (AVX-512F), for 4 <= Count <= 16 with every load inside the record.
 struct Avx512 {
   template <int First, int Count>
   [[gnu::target("avx512f")]] static inline void sum(const GridLookup& g, const NodeRecord* rec, const BilinearCell& c,
                                                     double* out) {
-    constexpr int halves = (Count + 7) / 8;
-    static_assert(Count >= 4 && First + 8 * halves <= 16, "slot range not supported");
+    static_assert(Count >= 4 && First + 8 * ((Count + 7) / 8) <= 16, "slot range not supported");
     const float* r[4];
     node_records(g, rec, c, r);
     const __m512d w[4] = {_mm512_set1_pd(c.w[0]), _mm512_set1_pd(c.w[1]), _mm512_set1_pd(c.w[2]),
                           _mm512_set1_pd(c.w[3])};
-    for (int h = 0; h < halves; ++h) {
-      __m512d p[4];
-      for (int n = 0; n < 4; ++n) p[n] = _mm512_mul_pd(w[n], _mm512_cvtps_pd(_mm256_loadu_ps(r[n] + First + 8 * h)));
-      const __m512d v = _mm512_add_pd(_mm512_add_pd(p[0], p[1]), _mm512_add_pd(p[2], p[3]));
-      const int lanes = std::min(8, Count - 8 * h);
-      _mm512_mask_storeu_pd(out + 8 * h, static_cast<__mmask8>((1u << lanes) - 1), v);
+    if constexpr (Count <= 8) {
+      store_lanes<Count>(oct_sum<First, 0>(r, w), out);
+    } else {
+      store_lanes<8>(oct_sum<First, 0>(r, w), out);
+      store_lanes<Count - 8>(oct_sum<First, 1>(r, w), out + 8);
     }
   }
 };

@@ -53,17 +53,20 @@ int child(const std::string& role, const fs::path& model, const fs::path& work) 
   j["rss_after_load"] = current_rss_bytes();
   if (role == "scene") {
     {
-      // What each part of the Solver holds: the exposed-side groups, then the Embree scene on top of them.
-      const std::vector<SideGroup> groups = group_exposed_sides(g);
-      j["groups"] = groups.size();
-      j["rss_after_groups"] = current_rss_bytes();
-      const Scene scene(g);
-      j["rss_after_embree"] = current_rss_bytes();
+      t0 = now_s();
+      const Solver solver(g, settings_from_model(g.spec));
+      j["scene_s"] = now_s() - t0;
+      j["rss_after_scene"] = current_rss_bytes();
+      j["peak_rss"] = peak_rss_bytes();  // the Solver's peak, before the breakdown below builds its parts again
     }
-    t0 = now_s();
-    const Solver solver(g, settings_from_model(g.spec));
-    j["scene_s"] = now_s() - t0;
-    j["rss_after_scene"] = current_rss_bytes();
+    // What each part of the Solver holds: the exposed-side groups, then the Embree scene on top of them.
+    const std::vector<SideGroup> groups = group_exposed_sides(g);
+    j["groups"] = groups.size();
+    j["rss_after_groups"] = current_rss_bytes();
+    const Scene scene(g);
+    j["rss_after_embree"] = current_rss_bytes();
+    std::cout << j.dump() << std::endl;
+    return 0;
   } else if (role == "table") {
     BuildConfig cfg;
     cfg.grid = Grid{30.0, 30.0};  // per-direction buffers, not the grid, set the peak: a coarse grid suffices

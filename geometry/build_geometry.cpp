@@ -172,7 +172,7 @@ Part make_part(const ModelSpec& spec, const ComponentSpec& c, std::vector<std::s
 
 double Geometry::total_area() const {
   double sum = 0.0;
-  for (double a : area) sum += a;
+  for (size_t i = 0; i < size(); ++i) sum += area(i);
   return sum;
 }
 
@@ -214,8 +214,6 @@ Geometry build_geometry(const ModelSpec& spec) {
   g.component.reserve(triangle_total);
   g.front_material.reserve(triangle_total);
   g.back_material.reserve(triangle_total);
-  g.area.reserve(triangle_total);
-  g.normal.reserve(triangle_total);
   g.two_sided.reserve(triangle_total);
 
   std::vector<std::string> orientations;
@@ -238,17 +236,12 @@ Geometry build_geometry(const ModelSpec& spec) {
     for (size_t t = 0; t < part.triangles.size(); ++t) {
       auto tri = part.triangles[t];
       if (part.check.flip[t]) std::swap(tri[1], tri[2]);  // closed surfaces are stored wound outward
-      const Eigen::Vector3d n = (part.vertices[tri[1]] - part.vertices[tri[0]])
-                                    .cross(part.vertices[tri[2]] - part.vertices[tri[0]]);
-      const double len = n.norm();
       g.triangles.push_back({base + tri[0], base + tri[1], base + tri[2]});
       g.component.push_back(static_cast<uint32_t>(ci));
       g.front_material.push_back(part.front[t]);
       g.back_material.push_back(c.back_material ? back : part.front[t]);
-      g.area.push_back(0.5 * len);
-      g.normal.push_back(n / len);
       g.two_sided.push_back(static_cast<uint8_t>(part.check.two_sided[t] || c.back_material.has_value()));
-      info.area += 0.5 * len;
+      info.area += g.area(g.triangles.size() - 1);
     }
     g.degenerate_dropped += part.dropped;
     g.open_edges += part.check.open_edges;

@@ -97,7 +97,8 @@ CoincidenceReport find_coincident_faces(const Geometry& g) {
   std::unordered_map<Key, std::vector<uint32_t>, KeyHash> cells;
   cells.reserve(n);
   for (uint32_t t = 0; t < n; ++t) {
-    const Eigen::Vector3d nn = g.normal[t].dot(g0) < 0 ? Eigen::Vector3d(-g.normal[t]) : g.normal[t];
+    const Eigen::Vector3d nt = g.normal(t);
+    const Eigen::Vector3d nn = nt.dot(g0) < 0 ? Eigen::Vector3d(-nt) : nt;
     cn[t] = nn;
     cd[t] = nn.dot(g.vertices[g.triangles[t][0]]);
     cells[key_of(nn, cd[t])].push_back(t);
@@ -145,12 +146,16 @@ CoincidenceReport find_coincident_faces(const Geometry& g) {
     struct Flat {
       std::array<P2, 3> p;
       double x0, x1, y0, y1;
+      Eigen::Vector3d n;  // the triangle's own normal (Geometry computes it), once per triangle, not per pair
+      double area;
       uint32_t t;
     };
     std::vector<Flat> flat;
     for (uint32_t t : members) {
       Flat f;
       f.t = t;
+      f.n = g.normal(t);
+      f.area = g.area(t);
       for (int k = 0; k < 3; ++k) {
         const Eigen::Vector3d& v = g.vertices[g.triangles[t][k]];
         f.p[k] = {v.dot(u), v.dot(w)};
@@ -169,14 +174,14 @@ CoincidenceReport find_coincident_faces(const Geometry& g) {
       for (size_t j : active) {
         const Flat& b = flat[j];
         if (b.y1 <= a.y0 || a.y1 <= b.y0) continue;
-        const double cosang = g.normal[a.t].dot(g.normal[b.t]);
+        const double cosang = a.n.dot(b.n);
         if (std::abs(cosang) < cos_tol) continue;
         bool in_plane = true;  // b's corners on a's plane: an offset compared at the origin would scale with |x|
         for (uint32_t v : g.triangles[b.t])
-          in_plane = in_plane && std::abs(g.normal[a.t].dot(g.vertices[v] - g.vertices[g.triangles[a.t][0]])) <= dist_tol;
+          in_plane = in_plane && std::abs(a.n.dot(g.vertices[v] - g.vertices[g.triangles[a.t][0]])) <= dist_tol;
         if (!in_plane) continue;
         const double area = overlap_area(a.p, b.p);
-        if (!(area > 1e-6 * std::min(g.area[a.t], g.area[b.t]))) continue;  // sharing an edge is no overlap
+        if (!(area > 1e-6 * std::min(a.area, b.area))) continue;  // sharing an edge is no overlap
         ++out.pairs;
         out.pair_list.push_back({std::min(a.t, b.t), std::max(a.t, b.t)});
         const uint32_t ca = g.component[a.t], cb = g.component[b.t];
@@ -206,10 +211,11 @@ CoincidenceReport find_coincident_faces(const Geometry& g) {
   std::vector<std::unordered_map<uint32_t, std::pair<double, double>>> shell_area(g.components.size());
   for (uint32_t t = 0; t < n; ++t) {
     const uint32_t c = g.component[t];
-    out.components[c].coincident_area += std::min(covered[t], g.area[t]);
+    const double area = g.area(t);
+    out.components[c].coincident_area += std::min(covered[t], area);
     auto& s = shell_area[c][shell[t]];
-    s.first += g.area[t];
-    s.second += std::min(covered_by_other_shell[t], g.area[t]);
+    s.first += area;
+    s.second += std::min(covered_by_other_shell[t], area);
   }
   for (size_t c = 0; c < g.components.size(); ++c) {
     out.components[c].shells = shell_count[c];

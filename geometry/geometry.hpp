@@ -30,9 +30,6 @@ struct Geometry {
   std::vector<uint32_t> component;                  // per triangle
   std::vector<uint16_t> front_material;             // per triangle, index into spec.materials
   std::vector<uint16_t> back_material;              // per triangle
-  std::vector<double> area;                         // per triangle, m^2
-  std::vector<Eigen::Vector3d> normal;              // per triangle, unit, from the winding (v1-v0)x(v2-v0)
-                                                    // (closed surfaces are stored wound outward, docs/geometry.md)
   std::vector<uint8_t> two_sided;                   // per triangle: 1 = on an open surface (no outward side)
                                                     // or its component has back_material
   std::vector<ComponentInfo> components;
@@ -46,6 +43,17 @@ struct Geometry {
   std::vector<std::string> warnings;
 
   size_t size() const { return triangles.size(); }
+  // Per triangle, from the winding (closed surfaces are stored wound outward, docs/geometry.md). Computed, not
+  // stored: 32 B per triangle on the peak (docs/performance.md, F6); the same arithmetic gives the same bits.
+  Eigen::Vector3d winding_cross(size_t i) const {  // (v1-v0)x(v2-v0), twice the area along the normal
+    const auto& t = triangles[i];
+    return (vertices[t[1]] - vertices[t[0]]).cross(vertices[t[2]] - vertices[t[0]]);
+  }
+  Eigen::Vector3d normal(size_t i) const {  // unit; never degenerate (build_geometry drops those)
+    const Eigen::Vector3d n = winding_cross(i);
+    return n / n.norm();
+  }
+  double area(size_t i) const { return 0.5 * winding_cross(i).norm(); }  // m^2
   double total_area() const;
   Eigen::AlignedBox3d bbox() const;
 };

@@ -29,8 +29,10 @@ std::vector<SideGroup> group_exposed_sides(const Geometry& g) {
   for (size_t i = 0; i < g.size(); ++i) {
     const auto& t = g.triangles[i];
     const Eigen::Vector3d centroid = (g.vertices[t[0]] + g.vertices[t[1]] + g.vertices[t[2]]) / 3.0;
-    if (front_exposed(g, i)) add(g.normal[i], g.front_material[i], g.area[i], centroid);
-    if (back_exposed(g, i)) add(-g.normal[i], g.back_material[i], g.area[i], centroid);
+    const Eigen::Vector3d n = g.normal(i);
+    const double area = g.area(i);
+    if (front_exposed(g, i)) add(n, g.front_material[i], area, centroid);
+    if (back_exposed(g, i)) add(-n, g.back_material[i], area, centroid);
   }
   for (auto& s : groups) s.normal.normalize();
   return groups;

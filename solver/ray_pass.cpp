@@ -69,7 +69,7 @@ struct Evaluator {
         // Embree may report one triangle twice (it can sit in two BVH leaves): one triangle, one crossing.
         if (i > begin && h[i].prim == h[i - 1].prim) continue;
         const uint32_t prim = h[i].prim;
-        const Eigen::Vector3d& nw = g.normal[prim];
+        const Eigen::Vector3d nw = g.normal(prim);
         const double c = nw.dot(f.dir);
         const bool front = c > 0.0;  // the ray (travelling along -dir) hits the side whose normal faces dir
         if (h[i].edge && merged_with_earlier(h, begin, i, front)) continue;
@@ -96,7 +96,7 @@ struct Evaluator {
   bool merged_with_earlier(const std::vector<rays::HitRecord>& h, size_t begin, size_t i, bool front) const {
     for (size_t j = begin; j < i; ++j)
       if (h[j].edge && g.component[h[j].prim] == g.component[h[i].prim] &&
-          (g.normal[h[j].prim].dot(f.dir) > 0.0) == front)
+          (g.normal(h[j].prim).dot(f.dir) > 0.0) == front)
         return true;
     return false;
   }

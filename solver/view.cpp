@@ -119,7 +119,7 @@ ViewImage render_view(const Scene& scene, const ViewSettings& settings) {
         Sample& s = samples[px];
         s.tri = int32_t(rh.hit.primID[l]);
         s.t = rh.ray.tfar[l];
-        const Eigen::Vector3d& nw = g.normal[size_t(s.tri)];
+        const Eigen::Vector3d nw = g.normal(size_t(s.tri));
         s.front = nw.dot(f.dir) > 0.0;
         const Eigen::Vector3d side = s.front ? nw : Eigen::Vector3d(-nw);
         const double c = side.dot(sun);
@@ -193,7 +193,7 @@ ViewImage render_view(const Scene& scene, const ViewSettings& settings) {
     if (ta < 0 || tb < 0) return ta != tb;
     if (g.component[size_t(ta)] != g.component[size_t(tb)]) return true;
     if (std::abs(samples[a].t - samples[b].t) > 10.0 * img.pixel) return true;
-    return g.normal[size_t(ta)].dot(g.normal[size_t(tb)]) < 0.94;  // ~20 degrees: a crease, not tessellation
+    return g.normal(size_t(ta)).dot(g.normal(size_t(tb))) < 0.94;  // ~20 degrees: a crease, not tessellation
   };
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {

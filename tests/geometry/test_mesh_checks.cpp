@@ -18,14 +18,12 @@ using facetray::test::ScratchDir;
 
 const std::filesystem::path kData = FACETRAY_TEST_DATA;
 
-// Every stored normal points away from `centre` and agrees with the stored winding.
+// Every triangle's normal (from its stored winding) points away from `centre`.
 void expect_outward_and_consistent(const Geometry& g, const Eigen::Vector3d& centre) {
   for (size_t t = 0; t < g.size(); ++t) {
     const auto& tri = g.triangles[t];
     const Eigen::Vector3d c = (g.vertices[tri[0]] + g.vertices[tri[1]] + g.vertices[tri[2]]) / 3.0;
-    EXPECT_GT(g.normal[t].dot(c - centre), 0.0) << "triangle " << t;
-    const Eigen::Vector3d w = (g.vertices[tri[1]] - g.vertices[tri[0]]).cross(g.vertices[tri[2]] - g.vertices[tri[0]]);
-    EXPECT_NEAR(g.normal[t].dot(w.normalized()), 1.0, 1e-12) << "triangle " << t;
+    EXPECT_GT(g.normal(t).dot(c - centre), 0.0) << "triangle " << t;
   }
 }
 
@@ -88,7 +86,7 @@ TEST(BuildGeometry, SquarePanelHasFourOpenEdges) {
   EXPECT_EQ(g.orientation, "open");
   for (uint8_t s : g.two_sided) EXPECT_EQ(s, 1);
   // An open panel keeps the file's winding: counter-clockwise seen from +z.
-  for (const auto& n : g.normal) EXPECT_NEAR(n.z(), 1.0, 1e-15);
+  for (size_t t = 0; t < g.size(); ++t) EXPECT_NEAR(g.normal(t).z(), 1.0, 1e-15);
 }
 
 TEST(BuildGeometry, BowtieHasANonManifoldEdge) {

@@ -433,9 +433,9 @@ TEST(SampleFiles, LoadsAsGeometryThatPassesTheMeshChecks) {
     if (c.name != "wing_py" && c.name != "wing_my") continue;
     double frame = 0, cell = 0;
     for (uint32_t t = c.first_triangle; t < c.first_triangle + c.triangle_count; ++t) {
-      (g.front_material[t] == cfrp ? frame : cell) += g.area[t];
+      (g.front_material[t] == cfrp ? frame : cell) += g.area(t);
       EXPECT_EQ(g.back_material[t], cfrp);
-      EXPECT_NEAR(g.normal[t].x(), -1.0, 1e-9);  // cells face -X
+      EXPECT_NEAR(g.normal(t).x(), -1.0, 1e-9);  // cells face -X
     }
     EXPECT_NEAR(frame, 2.2 * 1.1 - 2.12 * 1.02, 1e-6) << c.name;
     EXPECT_NEAR(cell, 2.12 * 1.02, 1e-6) << c.name;
@@ -446,8 +446,8 @@ TEST(SampleFiles, LoadsAsGeometryThatPassesTheMeshChecks) {
   ASSERT_GE(mli, 0);
   double radiator = 0, blanket = 0;
   for (uint32_t t = g.components[0].first_triangle; t < g.components[0].triangle_count; ++t) {
-    (g.front_material[t] == osr ? radiator : blanket) += g.area[t];
-    if (g.front_material[t] == osr) EXPECT_NEAR(g.normal[t].z(), 1.0, 1e-9);
+    (g.front_material[t] == osr ? radiator : blanket) += g.area(t);
+    if (g.front_material[t] == osr) EXPECT_NEAR(g.normal(t).z(), 1.0, 1e-9);
     else EXPECT_EQ(g.front_material[t], mli);
   }
   EXPECT_NEAR(radiator, 1.2 * 1.0, 1e-6);

@@ -113,7 +113,7 @@ TEST(SolverValidation, SphereConvergesAndConvexMeshIsExact) {
     const Vector3d v = Vector3d(0.3, -0.5, 0.8).normalized();
     const DirectionResult r = l.s->solve(v);
     double half_sum = 0;
-    for (size_t i = 0; i < l.g.size(); ++i) half_sum += 0.5 * l.g.area[i] * std::abs(l.g.normal[i].dot(v));
+    for (size_t i = 0; i < l.g.size(); ++i) half_sum += 0.5 * l.g.area(i) * std::abs(l.g.normal(i).dot(v));
     EXPECT_LT((r.drag.force + cd * half_sum * v).norm(), 1e-9 * cd * half_sum) << rings;
     const Vector3d F_sphere = -M_PI * R * R * (1 + 4 * rd / 9) * v;
     const double err = (r.srp.force - F_sphere).norm() / F_sphere.norm();

@@ -188,7 +188,7 @@ TEST(StacksAndCoincident, AquariusCoincidentPairsSeenByRaysAreFound) {
           for (const auto& a : hits[l].h)
             for (const auto& b : hits[l].h)
               if (a.prim < b.prim && !a.edge && !b.edge && std::abs(double(a.t) - double(b.t)) < 1e-7 * f.radius &&
-                  std::abs(g.normal[a.prim].dot(g.normal[b.prim])) > 1.0 - 1e-13)
+                  std::abs(g.normal(a.prim).dot(g.normal(b.prim))) > 1.0 - 1e-13)
                 seen.insert({a.prim, b.prim});
       });
   }

@@ -16,10 +16,11 @@ namespace facetray::cli {
 namespace {
 
 // Triangles per material name, every defined material listed (0 when unused).
-std::map<std::string, uint64_t> count_materials(const Geometry& g, const std::vector<uint16_t>& per_triangle) {
+std::map<std::string, uint64_t> count_materials(const Geometry& g, bool back) {
   std::map<std::string, uint64_t> counts;
   for (const auto& m : g.spec.materials) counts[m.name] = 0;
-  for (uint16_t id : per_triangle) ++counts[g.spec.materials[id].name];
+  for (size_t t = 0; t < g.size(); ++t)
+    ++counts[g.spec.materials[back ? g.back_material(t) : g.front_material[t]].name];
   return counts;
 }
 
@@ -79,8 +80,8 @@ nlohmann::json inspect_json(const Geometry& g, const Survey& sv) {
           {"bbox_diagonal", box.diagonal().norm()},
           {"reference_point", vec_json(g.spec.reference_point)},
           {"components", components},
-          {"materials", count_materials(g, g.front_material)},
-          {"back_materials", count_materials(g, g.back_material)},
+          {"materials", count_materials(g, false)},
+          {"back_materials", count_materials(g, true)},
           {"degenerate_dropped", g.degenerate_dropped},
           {"open_edges", g.open_edges},
           {"nonmanifold_edges", g.nonmanifold_edges},
@@ -132,7 +133,7 @@ void print_text(const Geometry& g, const Survey& sv) {
   }
   std::cout << "\nmaterials   " << std::left << std::setw(20) << "name" << std::right << std::setw(10)
             << "triangles" << "\n";
-  for (const auto& [name, n] : count_materials(g, g.front_material))
+  for (const auto& [name, n] : count_materials(g, false))
     std::cout << "            " << std::left << std::setw(20) << name << std::right << std::setw(10) << n << "\n";
   if (!g.warnings.empty()) {
     std::cout << "\nwarnings\n";

@@ -211,9 +211,7 @@ Geometry build_geometry(const ModelSpec& spec) {
     throw InputError(located(file, 0, "more than 4294967295 vertices or triangles in all"));
   g.vertices.reserve(vertex_total);
   g.triangles.reserve(triangle_total);
-  g.component.reserve(triangle_total);
   g.front_material.reserve(triangle_total);
-  g.back_material.reserve(triangle_total);
   g.two_sided.reserve(triangle_total);
 
   std::vector<std::string> orientations;
@@ -230,6 +228,8 @@ Geometry build_geometry(const ModelSpec& spec) {
     info.degenerate_dropped = part.dropped;
     info.open_edges = part.check.open_edges;
     info.nonmanifold_edges = part.check.nonmanifold_edges;
+    g.component_first.push_back(info.first_triangle);
+    g.component_back.push_back(c.back_material ? int32_t(back) : -1);
 
     const uint32_t base = static_cast<uint32_t>(g.vertices.size());
     g.vertices.insert(g.vertices.end(), part.vertices.begin(), part.vertices.end());
@@ -237,9 +237,7 @@ Geometry build_geometry(const ModelSpec& spec) {
       auto tri = part.triangles[t];
       if (part.check.flip[t]) std::swap(tri[1], tri[2]);  // closed surfaces are stored wound outward
       g.triangles.push_back({base + tri[0], base + tri[1], base + tri[2]});
-      g.component.push_back(static_cast<uint32_t>(ci));
       g.front_material.push_back(part.front[t]);
-      g.back_material.push_back(c.back_material ? back : part.front[t]);
       g.two_sided.push_back(static_cast<uint8_t>(part.check.two_sided[t] || c.back_material.has_value()));
       info.area += g.area(g.triangles.size() - 1);
     }

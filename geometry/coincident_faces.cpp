@@ -184,7 +184,7 @@ CoincidenceReport find_coincident_faces(const Geometry& g) {
         if (!(area > 1e-6 * std::min(a.area, b.area))) continue;  // sharing an edge is no overlap
         ++out.pairs;
         out.pair_list.push_back({std::min(a.t, b.t), std::max(a.t, b.t)});
-        const uint32_t ca = g.component[a.t], cb = g.component[b.t];
+        const uint32_t ca = g.component(a.t), cb = g.component(b.t);
         auto count = [&](ComponentCoincidence& r) {
           ++r.coincident_pairs;
           r.cross_component_pairs += ca != cb;
@@ -195,8 +195,8 @@ CoincidenceReport find_coincident_faces(const Geometry& g) {
         for (uint32_t t : {a.t, b.t}) {
           covered[t] += area;
           const uint32_t other = t == a.t ? b.t : a.t;
-          const uint64_t other_shell = shell_base[g.component[other]] + shell[other];
-          if (other_shell != shell_base[g.component[t]] + shell[t]) by_shell[uint64_t(t) << 32 | other_shell] += area;
+          const uint64_t other_shell = shell_base[g.component(other)] + shell[other];
+          if (other_shell != shell_base[g.component(t)] + shell[t]) by_shell[uint64_t(t) << 32 | other_shell] += area;
         }
       }
       active.push_back(i);
@@ -210,7 +210,7 @@ CoincidenceReport find_coincident_faces(const Geometry& g) {
   }
   std::vector<std::unordered_map<uint32_t, std::pair<double, double>>> shell_area(g.components.size());
   for (uint32_t t = 0; t < n; ++t) {
-    const uint32_t c = g.component[t];
+    const uint32_t c = g.component(t);
     const double area = g.area(t);
     out.components[c].coincident_area += std::min(covered[t], area);
     auto& s = shell_area[c][shell[t]];

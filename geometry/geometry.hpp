@@ -2,6 +2,7 @@
 // The assembled spacecraft: every triangle in metres in the body frame, with component, materials, area, normal.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <string>
@@ -27,12 +28,13 @@ struct Geometry {
   ModelSpec spec;                                   // materials, drag, rays, reference point (metres)
   std::vector<Eigen::Vector3d> vertices;            // metres, body frame
   std::vector<std::array<uint32_t, 3>> triangles;
-  std::vector<uint32_t> component;                  // per triangle
   std::vector<uint16_t> front_material;             // per triangle, index into spec.materials
-  std::vector<uint16_t> back_material;              // per triangle
   std::vector<uint8_t> two_sided;                   // per triangle: 1 = on an open surface (no outward side)
                                                     // or its component has back_material
   std::vector<ComponentInfo> components;
+  // Per component, not per triangle (6 B per triangle less, docs/performance.md F6); see component().
+  std::vector<uint32_t> component_first;            // each component's first triangle, in component order
+  std::vector<int32_t> component_back;              // each component's back_material, or -1: the front one
 
   // Mesh checks (reported by `facetray inspect`).
   uint64_t degenerate_dropped = 0;
@@ -54,6 +56,15 @@ struct Geometry {
     return n / n.norm();
   }
   double area(size_t i) const { return 0.5 * winding_cross(i).norm(); }  // m^2
+  // A component's triangles are contiguous, so triangle i is in the last component starting at or before it.
+  uint32_t component(size_t i) const {
+    return uint32_t(std::upper_bound(component_first.begin(), component_first.end(), uint32_t(i)) -
+                    component_first.begin() - 1);
+  }
+  uint16_t back_material(size_t i) const {  // index into spec.materials
+    const int32_t b = component_back[component(i)];
+    return b < 0 ? front_material[i] : uint16_t(b);
+  }
   double total_area() const;
   Eigen::AlignedBox3d bbox() const;
 };

@@ -32,7 +32,7 @@ std::vector<SideGroup> group_exposed_sides(const Geometry& g) {
     const Eigen::Vector3d n = g.normal(i);
     const double area = g.area(i);
     if (front_exposed(g, i)) add(n, g.front_material[i], area, centroid);
-    if (back_exposed(g, i)) add(-n, g.back_material[i], area, centroid);
+    if (back_exposed(g, i)) add(-n, g.back_material(i), area, centroid);
   }
   for (auto& s : groups) s.normal.normalize();
   return groups;

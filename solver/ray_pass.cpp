@@ -80,12 +80,12 @@ struct Evaluator {
         }
         if (sig == 0) std::fill(vals, vals + k, 0.0);
         const Eigen::Vector3d n = front ? nw : Eigen::Vector3d(-nw);
-        const uint16_t mat = front ? g.front_material[prim] : g.back_material[prim];
+        const uint16_t mat = front ? g.front_material[prim] : g.back_material(prim);
         const double cs = std::max(std::abs(c), 1e-6);  // grazing: cap 1/c so one ray cannot blow up the sum
         const Eigen::Vector3d arm = origin - double(h[i].t) * f.dir - g.spec.reference_point;
         add_side(vals, basis, f.dir, n, cs, 1.0 / cs, arm, g.spec.materials[mat], mat, env, 1.0);
         // |1 keeps a shadowed ray's signature nonzero, so 0 always means "nothing behind the lit surface".
-        sig = mix(sig ^ (uint64_t(g.component[prim]) << 40) ^ (uint64_t(mat) << 24) ^ normal_bucket(n)) | 1;
+        sig = mix(sig ^ (uint64_t(g.component(prim)) << 40) ^ (uint64_t(mat) << 24) ^ normal_bucket(n)) | 1;
       }
       begin = end;
     }
@@ -95,7 +95,7 @@ struct Evaluator {
   // An edge hit whose layer already holds an edge hit of the same component and side: the same crossing.
   bool merged_with_earlier(const std::vector<rays::HitRecord>& h, size_t begin, size_t i, bool front) const {
     for (size_t j = begin; j < i; ++j)
-      if (h[j].edge && g.component[h[j].prim] == g.component[h[i].prim] &&
+      if (h[j].edge && g.component(h[j].prim) == g.component(h[i].prim) &&
           (g.normal(h[j].prim).dot(f.dir) > 0.0) == front)
         return true;
     return false;

@@ -40,10 +40,11 @@ StackSurvey survey_stacks(const Scene& scene, const std::vector<Eigen::Vector3d>
         rays += count;
         for (int l = 0; l < count; ++l) {
           deepest = std::max(deepest, uint32_t(hits[l].h.size()));
-          for (const auto& h : hits[l].h) ++per[g.component[h.prim]];
+          for (const auto& h : hits[l].h) ++per[g.component(h.prim)];
           for (const auto& h : hits[l].h) {
-            uint32_t& c = per[g.component[h.prim]];
-            deepest_comp[g.component[h.prim]] = std::max(deepest_comp[g.component[h.prim]], c);
+            const uint32_t comp = g.component(h.prim);
+            uint32_t& c = per[comp];
+            deepest_comp[comp] = std::max(deepest_comp[comp], c);
             c = 0;
           }
         }

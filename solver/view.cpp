@@ -151,7 +151,7 @@ ViewImage render_view(const Scene& scene, const ViewSettings& settings) {
         const Sample& s = samples[px];
         if (s.tri < 0) continue;
         img.triangle[px] = s.tri;
-        img.material[px] = s.front ? g.front_material[size_t(s.tri)] : g.back_material[size_t(s.tri)];
+        img.material[px] = s.front ? g.front_material[size_t(s.tri)] : g.back_material(size_t(s.tri));
         if (cosine[px] <= 0.0f) img.kind[px] = ViewPixel::facing_away;
         else img.kind[px] = svalid[l] == -1 && sr.tfar[l] < 0.0f ? ViewPixel::shadowed : ViewPixel::lit;
       }
@@ -191,7 +191,7 @@ ViewImage render_view(const Scene& scene, const ViewSettings& settings) {
   auto differs = [&](size_t a, size_t b) {
     const int32_t ta = samples[a].tri, tb = samples[b].tri;
     if (ta < 0 || tb < 0) return ta != tb;
-    if (g.component[size_t(ta)] != g.component[size_t(tb)]) return true;
+    if (g.component(size_t(ta)) != g.component(size_t(tb))) return true;
     if (std::abs(samples[a].t - samples[b].t) > 10.0 * img.pixel) return true;
     return g.normal(size_t(ta)).dot(g.normal(size_t(tb))) < 0.94;  // ~20 degrees: a crease, not tessellation
   };

@@ -78,8 +78,9 @@ void for_each_index(int n, bool parallel, const F& body) {
 
 FirstHitArray::FirstHitArray(const Geometry& g) : materials_(g.spec.materials), reference_(g.spec.reference_point) {
   if (g.triangles.empty() || g.vertices.empty()) throw std::invalid_argument("FirstHitArray: empty geometry");
-  if (g.front_material.size() != g.size() || g.back_material.size() != g.size() || g.two_sided.size() != g.size())
-    throw std::invalid_argument("FirstHitArray: per-triangle arrays do not match the triangle count");
+  if (g.front_material.size() != g.size() || g.two_sided.size() != g.size() ||
+      g.component_first.size() != g.components.size() || g.component_back.size() != g.components.size())
+    throw std::invalid_argument("FirstHitArray: per-triangle or per-component arrays do not match the geometry");
   Eigen::AlignedBox3d box;
   for (const auto& v : g.vertices) box.extend(v);
   centre_ = box.center();
@@ -97,7 +98,7 @@ FirstHitArray::FirstHitArray(const Geometry& g) : materials_(g.spec.materials), 
     s.area = 0.5 * x.norm();
     s.normal = s.area > 0 ? Eigen::Vector3d(x.normalized()) : Eigen::Vector3d::Zero();
     s.centroid = (a + b + c) / 3.0;
-    s.front = g.front_material[i], s.back = g.back_material[i];
+    s.front = g.front_material[i], s.back = g.back_material(i);
     s.two_sided = g.two_sided[i] != 0;
     if (s.front >= materials_.size() || s.back >= materials_.size())
       throw std::invalid_argument("FirstHitArray: material index out of range");

@@ -173,7 +173,7 @@ TEST(BuildGeometry, MaterialsBindByMeshMaterialName) {
   ASSERT_GE(fallback, 0);
   EXPECT_EQ(g.front_material[fallback], 0);  // "b" is not in the map: the default "m"
   for (int t = 0; t < 2; ++t) {
-    EXPECT_EQ(g.back_material[t], 2);  // silver
+    EXPECT_EQ(g.back_material(t), 2);  // silver
     EXPECT_EQ(g.two_sided[t], 1);
   }
   bool lists_b = false, lists_zzz = false;
@@ -210,7 +210,7 @@ TEST(BuildGeometry, ComponentsAreContiguous) {
   EXPECT_EQ(g.components[1].first_triangle, 12u);
   EXPECT_EQ(g.components[1].triangle_count, 2u);
   EXPECT_NEAR(g.components[1].area, 1.0, 1e-12);
-  for (size_t t = 0; t < g.size(); ++t) EXPECT_EQ(g.component[t], t < 12 ? 0u : 1u);
+  for (size_t t = 0; t < g.size(); ++t) EXPECT_EQ(g.component(t), t < 12 ? 0u : 1u);
   EXPECT_EQ(g.components[1].orientation, "open");
   EXPECT_EQ(g.orientation, "open");
   EXPECT_EQ(g.open_edges, 4u);

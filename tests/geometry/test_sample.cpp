@@ -434,7 +434,7 @@ TEST(SampleFiles, LoadsAsGeometryThatPassesTheMeshChecks) {
     double frame = 0, cell = 0;
     for (uint32_t t = c.first_triangle; t < c.first_triangle + c.triangle_count; ++t) {
       (g.front_material[t] == cfrp ? frame : cell) += g.area(t);
-      EXPECT_EQ(g.back_material[t], cfrp);
+      EXPECT_EQ(g.back_material(t), cfrp);
       EXPECT_NEAR(g.normal(t).x(), -1.0, 1e-9);  // cells face -X
     }
     EXPECT_NEAR(frame, 2.2 * 1.1 - 2.12 * 1.02, 1e-6) << c.name;

@@ -59,7 +59,9 @@ int child(const std::string& role, const fs::path& model, const fs::path& work) 
       j["rss_after_scene"] = current_rss_bytes();
       j["peak_rss"] = peak_rss_bytes();  // the Solver's peak, before the breakdown below builds its parts again
     }
-    // What each part of the Solver holds: the exposed-side groups, then the Embree scene on top of them.
+    // What each part of the Solver holds: the exposed-side groups, then the Embree scene on top of them. Counted
+    // from the RSS once the Solver is gone: what it leaves resident (Embree's and TBB's threads) is no part.
+    j["rss_before_parts"] = current_rss_bytes();
     const std::vector<SideGroup> groups = group_exposed_sides(g);
     j["groups"] = groups.size();
     j["rss_after_groups"] = current_rss_bytes();
@@ -129,7 +131,7 @@ int main(int argc, char** argv) {
                            {"seconds", scene["scene_s"]}};
       jm["groups"] = scene["groups"];
       jm["retained_bytes_per_triangle_groups"] =
-          (scene["rss_after_groups"].get<double>() - scene["rss_after_load"].get<double>()) / tri;
+          (scene["rss_after_groups"].get<double>() - scene["rss_before_parts"].get<double>()) / tri;
       jm["retained_bytes_per_triangle_embree"] =
           (scene["rss_after_embree"].get<double>() - scene["rss_after_groups"].get<double>()) / tri;
       jm["table_build"] = {{"peak_rss", table["peak_rss"]},

@@ -56,6 +56,8 @@ struct Evaluator {
   uint64_t operator()(RayHits& r, const Eigen::Vector3d& origin, double* vals) const {
     auto& h = r.h;
     if (h.size() < 2) return 0;
+    for (const auto& x : h)  // the vertices behind each hit's normal, fetched while the hits are sorted
+      for (uint32_t v : g.triangles[x.prim]) __builtin_prefetch(&g.vertices[v]);
     std::sort(h.begin(), h.end(), [](auto& a, auto& b) { return a.t < b.t || (a.t == b.t && a.prim < b.prim); });
     uint64_t sig = 0;
     bool lit_taken = false;
@@ -110,6 +112,11 @@ void cast_cells(RTCScene scene, const Frame& f, const Evaluator& eval, bool jitt
   thread_local std::array<RayHits, 16> hits;
   std::array<Eigen::Vector3d, 16> origin;
   rays::cast_all_hits(scene, f, cells, count, jitter, hits.data(), origin.data());
+  // Normals are computed from the vertices (Geometry::normal): start fetching the packet's triangles before the
+  // first ray is evaluated, so the loads overlap the evaluation instead of stalling it.
+  for (int l = 0; l < count; ++l)
+    if (hits[l].h.size() >= 2)
+      for (const auto& h : hits[l].h) __builtin_prefetch(&eval.g.triangles[h.prim]);
   for (int l = 0; l < count; ++l) {
     deepest = std::max(deepest, uint32_t(hits[l].h.size()));
     sig[l] = eval(hits[l], origin[l], vals + size_t(l) * eval.k);

@@ -78,7 +78,7 @@ void for_each_index(int n, bool parallel, const F& body) {
 
 FirstHitArray::FirstHitArray(const Geometry& g) : materials_(g.spec.materials), reference_(g.spec.reference_point) {
   if (g.triangles.empty() || g.vertices.empty()) throw std::invalid_argument("FirstHitArray: empty geometry");
-  if (g.front_material.size() != g.size() || g.two_sided.size() != g.size() ||
+  if (g.front_material.size() != g.size() || g.two_sided.size() != g.size() || g.components.empty() ||
       g.component_first.size() != g.components.size() || g.component_back.size() != g.components.size())
     throw std::invalid_argument("FirstHitArray: per-triangle or per-component arrays do not match the geometry");
   Eigen::AlignedBox3d box;

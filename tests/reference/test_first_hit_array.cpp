@@ -225,7 +225,9 @@ TEST(FirstHitArray, BackOfOneSidedTriangleIsUnexposed) {
   g.spec.materials = {Material{}};
   g.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
   g.triangles = {{0, 1, 2}};
-  g.front_material = {0}, g.back_material = {0}, g.two_sided = {0};
+  g.front_material = {0}, g.two_sided = {0};
+  g.components = {ComponentInfo{}};  // one component holding triangle 0, no back_material
+  g.component_first = {0}, g.component_back = {-1};
   const FirstHitArray fha(g);
   const double p = fha.radius() / 1024, bound = pixel_bound(2 + std::sqrt(2.0), p);
   const Vector3d d = Vector3d(0.1, 0.2, -1).normalized();

@@ -57,6 +57,8 @@ struct Evaluator {
   uint64_t operator()(RayHits& r, const Eigen::Vector3d& origin, double* vals) const {
     auto& h = r.h;
     if (h.size() < 2) return 0;
+    for (const auto& x : h)  // the vertices behind each hit's normal, fetched while the hits are sorted
+      for (uint32_t v : g.triangles[x.prim]) __builtin_prefetch(&g.vertices[v]);
     std::sort(h.begin(), h.end(), [](auto& a, auto& b) { return a.t < b.t || (a.t == b.t && a.prim < b.prim); });
     uint64_t sig = 0;
     bool lit_taken = false;
@@ -70,7 +72,7 @@ struct Evaluator {
         // Embree may report one triangle twice (it can sit in two BVH leaves): one triangle, one crossing.
         if (i > begin && h[i].prim == h[i - 1].prim) continue;
         const uint32_t prim = h[i].prim;
-        const Eigen::Vector3d& nw = g.normal[prim];
+        const Eigen::Vector3d nw = g.normal(prim);
         const double c = nw.dot(f.dir);
         const bool front = c > 0.0;  // the ray (travelling along -dir) hits the side whose normal faces dir
         if (h[i].edge && merged_with_earlier(h, begin, i, front)) continue;
@@ -81,12 +83,12 @@ struct Evaluator {
         }
         if (sig == 0) std::fill(vals, vals + k, 0.0);
         const Eigen::Vector3d n = front ? nw : Eigen::Vector3d(-nw);
-        const uint16_t mat = front ? g.front_material[prim] : g.back_material[prim];
+        const uint16_t mat = front ? g.front_material[prim] : g.back_material(prim);
         const double cs = std::max(std::abs(c), 1e-6);  // grazing: cap 1/c so one ray cannot blow up the sum
         const Eigen::Vector3d arm = origin - double(h[i].t) * f.dir - g.spec.reference_point;
         add_side(vals, basis, f.dir, n, cs, 1.0 / cs, arm, g.spec.materials[mat], mat, env, 1.0);
         // |1 keeps a shadowed ray's signature nonzero, so 0 always means "nothing behind the lit surface".
-        sig = mix(sig ^ (uint64_t(g.component[prim]) << 40) ^ (uint64_t(mat) << 24) ^ normal_bucket(n)) | 1;
+        sig = mix(sig ^ (uint64_t(g.component(prim)) << 40) ^ (uint64_t(mat) << 24) ^ normal_bucket(n)) | 1;
       }
       begin = end;
     }
@@ -129,8 +131,8 @@ struct Evaluator {
   // An edge hit whose layer already holds an edge hit of the same component and side: the same crossing.
   bool merged_with_earlier(const std::vector<rays::HitRecord>& h, size_t begin, size_t i, bool front) const {
     for (size_t j = begin; j < i; ++j)
-      if (h[j].edge && g.component[h[j].prim] == g.component[h[i].prim] &&
-          (g.normal[h[j].prim].dot(f.dir) > 0.0) == front)
+      if (h[j].edge && g.component(h[j].prim) == g.component(h[i].prim) &&
+          (g.normal(h[j].prim).dot(f.dir) > 0.0) == front)
         return true;
     return false;
   }
@@ -152,6 +154,11 @@ void cast_cells(RTCScene scene, const Frame& f, const Evaluator& eval, RayMethod
     return;
   }
   rays::cast_all_hits(scene, f, cells, count, jitter, hits.data(), origin.data());
+  // Normals are computed from the vertices (Geometry::normal): start fetching the packet's triangles before the
+  // first ray is evaluated, so the loads overlap the evaluation instead of stalling it.
+  for (int l = 0; l < count; ++l)
+    if (hits[l].h.size() >= 2)
+      for (const auto& h : hits[l].h) __builtin_prefetch(&eval.g.triangles[h.prim]);
   for (int l = 0; l < count; ++l) {
     deepest = std::max(deepest, uint32_t(hits[l].h.size()));
     sig[l] = eval(hits[l], origin[l], vals + size_t(l) * eval.k);

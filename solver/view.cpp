@@ -119,7 +119,7 @@ ViewImage render_view(const Scene& scene, const ViewSettings& settings) {
         Sample& s = samples[px];
         s.tri = int32_t(rh.hit.primID[l]);
         s.t = rh.ray.tfar[l];
-        const Eigen::Vector3d& nw = g.normal[size_t(s.tri)];
+        const Eigen::Vector3d nw = g.normal(size_t(s.tri));
         s.front = nw.dot(f.dir) > 0.0;
         const Eigen::Vector3d side = s.front ? nw : Eigen::Vector3d(-nw);
         const double c = side.dot(sun);
@@ -151,7 +151,7 @@ ViewImage render_view(const Scene& scene, const ViewSettings& settings) {
         const Sample& s = samples[px];
         if (s.tri < 0) continue;
         img.triangle[px] = s.tri;
-        img.material[px] = s.front ? g.front_material[size_t(s.tri)] : g.back_material[size_t(s.tri)];
+        img.material[px] = s.front ? g.front_material[size_t(s.tri)] : g.back_material(size_t(s.tri));
         if (cosine[px] <= 0.0f) img.kind[px] = ViewPixel::facing_away;
         else img.kind[px] = svalid[l] == -1 && sr.tfar[l] < 0.0f ? ViewPixel::shadowed : ViewPixel::lit;
       }
@@ -191,9 +191,9 @@ ViewImage render_view(const Scene& scene, const ViewSettings& settings) {
   auto differs = [&](size_t a, size_t b) {
     const int32_t ta = samples[a].tri, tb = samples[b].tri;
     if (ta < 0 || tb < 0) return ta != tb;
-    if (g.component[size_t(ta)] != g.component[size_t(tb)]) return true;
+    if (g.component(size_t(ta)) != g.component(size_t(tb))) return true;
     if (std::abs(samples[a].t - samples[b].t) > 10.0 * img.pixel) return true;
-    return g.normal[size_t(ta)].dot(g.normal[size_t(tb)]) < 0.94;  // ~20 degrees: a crease, not tessellation
+    return g.normal(size_t(ta)).dot(g.normal(size_t(tb))) < 0.94;  // ~20 degrees: a crease, not tessellation
   };
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {

@@ -18,14 +18,12 @@ using facetray::test::ScratchDir;
 
 const std::filesystem::path kData = FACETRAY_TEST_DATA;
 
-// Every stored normal points away from `centre` and agrees with the stored winding.
+// Every triangle's normal (from its stored winding) points away from `centre`.
 void expect_outward_and_consistent(const Geometry& g, const Eigen::Vector3d& centre) {
   for (size_t t = 0; t < g.size(); ++t) {
     const auto& tri = g.triangles[t];
     const Eigen::Vector3d c = (g.vertices[tri[0]] + g.vertices[tri[1]] + g.vertices[tri[2]]) / 3.0;
-    EXPECT_GT(g.normal[t].dot(c - centre), 0.0) << "triangle " << t;
-    const Eigen::Vector3d w = (g.vertices[tri[1]] - g.vertices[tri[0]]).cross(g.vertices[tri[2]] - g.vertices[tri[0]]);
-    EXPECT_NEAR(g.normal[t].dot(w.normalized()), 1.0, 1e-12) << "triangle " << t;
+    EXPECT_GT(g.normal(t).dot(c - centre), 0.0) << "triangle " << t;
   }
 }
 
@@ -88,7 +86,7 @@ TEST(BuildGeometry, SquarePanelHasFourOpenEdges) {
   EXPECT_EQ(g.orientation, "open");
   for (uint8_t s : g.two_sided) EXPECT_EQ(s, 1);
   // An open panel keeps the file's winding: counter-clockwise seen from +z.
-  for (const auto& n : g.normal) EXPECT_NEAR(n.z(), 1.0, 1e-15);
+  for (size_t t = 0; t < g.size(); ++t) EXPECT_NEAR(g.normal(t).z(), 1.0, 1e-15);
 }
 
 TEST(BuildGeometry, BowtieHasANonManifoldEdge) {
@@ -175,7 +173,7 @@ TEST(BuildGeometry, MaterialsBindByMeshMaterialName) {
   ASSERT_GE(fallback, 0);
   EXPECT_EQ(g.front_material[fallback], 0);  // "b" is not in the map: the default "m"
   for (int t = 0; t < 2; ++t) {
-    EXPECT_EQ(g.back_material[t], 2);  // silver
+    EXPECT_EQ(g.back_material(t), 2);  // silver
     EXPECT_EQ(g.two_sided[t], 1);
   }
   bool lists_b = false, lists_zzz = false;
@@ -212,7 +210,7 @@ TEST(BuildGeometry, ComponentsAreContiguous) {
   EXPECT_EQ(g.components[1].first_triangle, 12u);
   EXPECT_EQ(g.components[1].triangle_count, 2u);
   EXPECT_NEAR(g.components[1].area, 1.0, 1e-12);
-  for (size_t t = 0; t < g.size(); ++t) EXPECT_EQ(g.component[t], t < 12 ? 0u : 1u);
+  for (size_t t = 0; t < g.size(); ++t) EXPECT_EQ(g.component(t), t < 12 ? 0u : 1u);
   EXPECT_EQ(g.components[1].orientation, "open");
   EXPECT_EQ(g.orientation, "open");
   EXPECT_EQ(g.open_edges, 4u);

@@ -106,26 +106,29 @@ struct Evaluator {
     for (const auto& x : h) nearest = std::min(nearest, x.t);
     int lit = -1;
     bool front = true;
+    Eigen::Vector3d lit_normal = Eigen::Vector3d::Zero();
     for (size_t i = 0; i < h.size(); ++i) {
       if (!(double(h[i].t) - double(nearest) < f.layer_t)) continue;
       const uint32_t prim = h[i].prim;
       if (lit >= 0 && prim >= h[size_t(lit)].prim) continue;  // model order decides between coincident faces
-      const double c = g.normal[prim].dot(f.dir);
+      const Eigen::Vector3d nw = g.normal(prim);
+      const double c = nw.dot(f.dir);
       const bool fr = c > 0.0;
       if (c == 0.0 || !(fr ? front_exposed(g, prim) : back_exposed(g, prim))) continue;
       lit = int(i);
       front = fr;
+      lit_normal = nw;
     }
     std::fill(vals, vals + k, 0.0);
     if (lit < 0) return kBlocked;
     const uint32_t prim = h[size_t(lit)].prim;
-    const Eigen::Vector3d& nw = g.normal[prim];
+    const Eigen::Vector3d& nw = lit_normal;
     const Eigen::Vector3d n = front ? nw : Eigen::Vector3d(-nw);
-    const uint16_t mat = front ? g.front_material[prim] : g.back_material[prim];
+    const uint16_t mat = front ? g.front_material[prim] : g.back_material(prim);
     const double cs = std::max(std::abs(nw.dot(f.dir)), 1e-6);  // grazing: cap 1/c as the correction does
     const Eigen::Vector3d arm = origin - double(h[size_t(lit)].t) * f.dir - g.spec.reference_point;
     add_side(vals, basis, f.dir, n, cs, 1.0 / cs, arm, g.spec.materials[mat], mat, env, 1.0);
-    return mix((uint64_t(g.component[prim]) << 40) ^ (uint64_t(mat) << 24) ^ normal_bucket(n)) | 1;
+    return mix((uint64_t(g.component(prim)) << 40) ^ (uint64_t(mat) << 24) ^ normal_bucket(n)) | 1;
   }
 
   // An edge hit whose layer already holds an edge hit of the same component and side: the same crossing.
@@ -147,6 +150,8 @@ void cast_cells(RTCScene scene, const Frame& f, const Evaluator& eval, RayMethod
   std::array<Eigen::Vector3d, 16> origin;
   if (method == RayMethod::first_hit) {
     rays::cast_first_layer(scene, f, cells, count, jitter, hits.data(), origin.data());
+    for (int l = 0; l < count; ++l)  // as below: the normals come from the vertices
+      for (const auto& h : hits[l].h) __builtin_prefetch(&eval.g.triangles[h.prim]);
     for (int l = 0; l < count; ++l) {
       deepest = std::max(deepest, uint32_t(hits[l].h.size()));
       sig[l] = eval.first_hit(hits[l], origin[l], vals + size_t(l) * eval.k);

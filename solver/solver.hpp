@@ -43,8 +43,10 @@ struct SolverSettings {
   bool parallel = true;     // TBB over fixed tiles inside one direction
   double max_pass_bytes = double(size_t(1) << 30);  // pixel arrays of one direction's pass; bounds the pixel
   SolverMethod method = SolverMethod::automatic;
-  // automatic: exact_sum when (facing exposed projected area) / (lit area of the first pass) <= 1 + this.
-  double hidden_fraction = 0.1;
+  // automatic: exact_sum when (facing exposed projected area) / (lit area of the probe) <= 1 + this. Measured
+  // ratios over 16 directions (bench_accuracy's): sample spacecraft 1.04-1.37, where the exact sum is the faster
+  // at equal error; LRO 1.6-2.1 and Aquarius 3.5-4.9, where first-hit is (docs/performance.md).
+  double hidden_fraction = 0.5;
 };
 
 struct DirectionResult {

@@ -204,7 +204,8 @@ TEST(RayMethods, FirstHitKeepsSentmanLeeSides) {
 }
 
 // The automatic choice on the real meshes: Aquarius hides most of its exposed area behind its first surface
-// (MLI layers, internal parts, duplicated shells), so it goes first-hit wherever that holds.
+// (MLI layers, internal parts, duplicated shells: 3.5 to 4.9 times the lit area over 16 directions), so it goes
+// first-hit; the sample spacecraft (1.04 to 1.37) keeps the exact sum.
 TEST(RayMethods, AutomaticChoiceFollowsHiddenArea) {
   const Geometry g = mesh("aquarius");
   const Solver solver(g, SolverSettings{});
@@ -216,7 +217,13 @@ TEST(RayMethods, AutomaticChoiceFollowsHiddenArea) {
     double exact = 0;
     for (const SideGroup& s : groups) exact += s.area * std::max(0.0, s.normal.dot(d));
     EXPECT_NEAR(facing(d), exact, 0.03 * exact) << d.transpose();
-    EXPECT_EQ(r.method, exact > 1.1 * r.lit_area ? SolverMethod::first_hit : SolverMethod::exact_sum) << d.transpose();
+    EXPECT_EQ(r.method, SolverMethod::first_hit) << d.transpose();
     EXPECT_GT(exact, 2.0 * r.lit_area) << "Aquarius hides at least as much exposed area as it shows";
   }
+}
+
+TEST(RayMethods, AutomaticChoiceKeepsTheExactSumOnTheSample) {
+  const Geometry g = mesh("sample");
+  const Solver solver(g, settings_from_model(g.spec));
+  for (const Vector3d& d : kDirs) EXPECT_EQ(solver.solve(d).method, SolverMethod::exact_sum) << d.transpose();
 }

@@ -117,19 +117,19 @@ DirectionResult Solver::solve(const Eigen::Vector3d& dir_in) const {
   SolverMethod method = settings_.method;
   bool have_pass = false;
   if (method == SolverMethod::automatic) {
-    // A first-hit probe, at the first pixel or R/64 if that is coarser, measures the lit area; the facing sides'
-    // projected area says how much lies hidden behind it, which is what makes the correction costly.
+    // A uniform first-hit probe at R/32 (or the pixel, if coarser) measures the lit area to a per cent or two;
+    // the facing sides' projected area says how much lies hidden behind it, which is what makes the correction
+    // costly. Cheap next to any pass that follows (about a tenth of an R/64 depth-2 pass on Aquarius).
     RayPassInput probe = in;
     probe.method = RayMethod::first_hit;
-    probe.pixel = std::max(in.pixel, R / 64.0);
-    probe.max_depth = std::min(in.max_depth, 1);
-    if (probe.pixel == in.pixel) probe.max_depth = in.max_depth;
+    probe.pixel = std::max(in.pixel, R / 32.0);
+    probe.max_depth = 0;
     pass = ray_pass(probe);
     rays += pass.rays;
     deepest = std::max(deepest, pass.deepest_stack);
     const double lit = pass.sum[Accumulator::kLit], facing = (*drag_->facing)(dir);
     method = facing <= (1.0 + settings_.hidden_fraction) * lit ? SolverMethod::exact_sum : SolverMethod::first_hit;
-    have_pass = method == SolverMethod::first_hit && probe.pixel == in.pixel && probe.max_depth == in.max_depth;
+    have_pass = method == SolverMethod::first_hit && probe.pixel == in.pixel && in.max_depth == 0;
   }
   in.method = method == SolverMethod::first_hit ? RayMethod::first_hit : RayMethod::shadow_correction;
   const double sign = method == SolverMethod::first_hit ? 1.0 : -1.0;

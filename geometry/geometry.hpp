@@ -32,7 +32,7 @@ struct Geometry {
   std::vector<uint8_t> two_sided;                   // per triangle: 1 = on an open surface (no outward side)
                                                     // or its component has back_material
   std::vector<ComponentInfo> components;
-  // Per component, not per triangle (6 B per triangle less, docs/performance.md F6); see component().
+  // Per component, not per triangle (6 B per triangle less, docs/performance-findings.md F6); see component().
   std::vector<uint32_t> component_first;            // each component's first triangle, in component order
   std::vector<int32_t> component_back;              // each component's back_material, or -1: the front one
 
@@ -46,7 +46,7 @@ struct Geometry {
 
   size_t size() const { return triangles.size(); }
   // Per triangle, from the winding (closed surfaces are stored wound outward, docs/geometry.md). Computed, not
-  // stored: 32 B per triangle on the peak (docs/performance.md, F6); the same arithmetic gives the same bits.
+  // stored: 32 B per triangle on the peak (docs/performance-findings.md, F6); the same arithmetic gives the same bits.
   Eigen::Vector3d winding_cross(size_t i) const {  // (v1-v0)x(v2-v0), twice the area along the normal
     const auto& t = triangles[i];
     return (vertices[t[1]] - vertices[t[0]]).cross(vertices[t[2]] - vertices[t[0]]);

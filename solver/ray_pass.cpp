@@ -205,7 +205,7 @@ struct TileOut {
 };
 
 // Per-direction pixel arrays, reused across directions: allocating and faulting in fresh pages each time costs
-// more than the rays at fine pixels (docs/performance.md, F3). Not thread_local: nested TBB may run a second
+// more than the rays at fine pixels (docs/performance-findings.md, F3). Not thread_local: nested TBB may run a second
 // ray pass on the same thread.
 struct PixelArrays {
   std::vector<uint64_t> sig;

@@ -152,7 +152,7 @@ template <int First, int Count>
 }
 
 // Single queries on AVX-512F CPUs: half the sums' micro-ops of the AVX kernel, which lets more of the next query
-// enter the scheduler while this one waits on its chain (docs/performance.md F5).
+// enter the scheduler while this one waits on its chain (docs/performance-findings.md F5).
 template <int First, int Count>
 [[gnu::target("avx512f"), gnu::flatten, gnu::noinline]] void bilinear_values_avx512(const GridLookup& g,
                                                                                    const NodeRecord* rec,

@@ -5,7 +5,7 @@
 #   bench/run.sh [BUILD_DIR] [--full] [--only rays,tables,lookup,memory,accuracy] [--threads N] [--jobs N]
 #
 # BUILD_DIR defaults to build-bench in the repository; it is configured (Release, FACETRAY_BUILD_BENCH=ON) if
-# needed. Without --full the whole run takes 4 to 7 minutes on a 2-core machine; --full builds real 1 deg
+# needed. Without --full the benchmarks take about 7 minutes on a 2-core machine (plus their build); --full builds real 1 deg
 # tables and uses more directions and rounds (hours on 2 cores).
 set -euo pipefail
 

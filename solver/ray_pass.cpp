@@ -196,12 +196,6 @@ struct TileOut {
   RayPassResult err;
   uint64_t rays = 0;
   uint32_t deepest = 0;
-  void reset() {
-    vals.clear();
-    err = {};
-    rays = 0;
-    deepest = 0;
-  }
 };
 
 // Per-direction pixel arrays, reused across directions: allocating and faulting in fresh pages each time costs
@@ -212,12 +206,7 @@ struct PixelArrays {
   std::vector<uint32_t> slot;  // where sig != 0: index of the pixel's values in its tile's list (never cleared)
   std::vector<uint8_t> cast;
   std::vector<uint8_t> packets;  // Footprint::mask
-  std::vector<TileOut> tiles;     // kept too: each tile's value list keeps its capacity
-  size_t bytes() const {
-    size_t b = sig.capacity() * 8 + slot.capacity() * 4 + cast.capacity() + packets.capacity();
-    for (const TileOut& t : tiles) b += t.vals.capacity() * 8 + sizeof(TileOut);
-    return b;
-  }
+  size_t bytes() const { return sig.capacity() * 8 + slot.capacity() * 4 + cast.capacity() + packets.capacity(); }
 };
 
 class PixelPool {
@@ -277,9 +266,9 @@ RayPassResult ray_pass(const RayPassInput& in) {
   const std::vector<double> zeros(k, 0.0);
   const double p = in.pixel;
 
-  std::vector<TileOut>& out = arrays->tiles;
-  out.resize(tiles);
-  for (TileOut& o : out) o.reset();
+  // Fresh per pass, not pooled: pooled value lists keep, tile by tile, the largest any pass ever stored, which on
+  // a 1M-triangle table build held 8 MB more at the peak than one pass needs (docs/performance.md, section 5).
+  std::vector<TileOut> out(tiles);
 
   // Phase 1: one ray per pixel, in 4x4 pixel packets.
   auto phase1 = [&](size_t t) {

@@ -54,7 +54,7 @@ Footprint::Footprint(const Geometry& g) {
 }
 
 void Footprint::mask(const rays::Frame& f, std::vector<uint8_t>& out) const {
-  const int m = packets_per_side(f);
+  const int m = rays::packets_per_side(f);
   out.assign(size_t(m) * m, 0);
   const double block = 4.0 * f.pixel;
   // A margin of a thousandth of a pixel: float ray origins and Embree's robust test may reach a little outside.

@@ -21,9 +21,8 @@ class Footprint {
   explicit Footprint(const Geometry& g);
 
   // One byte per packet (packet (bi, bj) covers pixels 4bi..4bi+3, 4bj..4bj+3), row-major with
-  // packets_per_side(f) per row: 1 where some cluster box projects onto the packet's square, else 0.
+  // rays::packets_per_side(f) per row: 1 where some cluster box projects onto the packet's square, else 0.
   void mask(const rays::Frame& f, std::vector<uint8_t>& out) const;
-  static int packets_per_side(const rays::Frame& f) { return (f.n + 3) / 4; }
   size_t clusters() const { return lo_.size(); }
 
  private:

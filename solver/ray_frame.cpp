@@ -103,16 +103,26 @@ void set_ray(RTCRayHit16& rh, int l, const Eigen::Vector3d& origin, const Eigen:
   rh.hit.instID[0][l] = RTC_INVALID_GEOMETRY_ID;
 }
 
-void cast_all_hits(RTCScene scene, const Frame& f, const Cell* cells, int count, bool jitter, RayHits* hits,
-                   Eigen::Vector3d* origin) {
-  alignas(64) int valid[16];
-  alignas(64) RTCRayHit16 rh;
+namespace {
+
+// The 16 lanes of a packet from up to 16 cells: origins, rays along -dir to tfar, hit lists emptied.
+void prepare_packet(const Frame& f, const Cell* cells, int count, bool jitter, RayHits* hits, Eigen::Vector3d* origin,
+                    int* valid, RTCRayHit16& rh) {
   for (int l = 0; l < 16; ++l) {
     valid[l] = l < count ? -1 : 0;
     origin[l] = l < count ? cell_origin(f, cells[l], jitter) : f.origin0;
     set_ray(rh, l, origin[l], f.dir, float(f.tfar));
     hits[l].h.clear();
   }
+}
+
+}  // namespace
+
+void cast_all_hits(RTCScene scene, const Frame& f, const Cell* cells, int count, bool jitter, RayHits* hits,
+                   Eigen::Vector3d* origin) {
+  alignas(64) int valid[16];
+  alignas(64) RTCRayHit16 rh;
+  prepare_packet(f, cells, count, jitter, hits, origin, valid, rh);
   CollectContext cc;
   rtcInitIntersectContext(&cc.ctx);
   cc.ctx.flags = packet_flags(f);
@@ -125,14 +135,9 @@ void cast_first_layer(RTCScene scene, const Frame& f, const Cell* cells, int cou
                       Eigen::Vector3d* origin) {
   alignas(64) int valid[16];
   alignas(64) RTCRayHit16 rh;
+  prepare_packet(f, cells, count, jitter, hits, origin, valid, rh);
   LayerContext cc;
-  for (int l = 0; l < 16; ++l) {
-    valid[l] = l < count ? -1 : 0;
-    origin[l] = l < count ? cell_origin(f, cells[l], jitter) : f.origin0;
-    set_ray(rh, l, origin[l], f.dir, float(f.tfar));
-    hits[l].h.clear();
-    cc.nearest[l] = float(f.tfar);
-  }
+  for (int l = 0; l < 16; ++l) cc.nearest[l] = float(f.tfar);
   rtcInitIntersectContext(&cc.ctx);
   cc.ctx.flags = packet_flags(f);
   cc.ctx.filter = collect_first_layer;

@@ -70,6 +70,9 @@ struct Frame {
 
 Frame make_frame(const Scene& scene, const Eigen::Vector3d& dir, double pixel, uint64_t seed);
 
+// Packets (4x4 pixels) per side of the frame's square: the unit of phase 1 and of the footprint mask.
+inline int packets_per_side(const Frame& f) { return (f.n + 3) / 4; }
+
 struct Cell {
   double x, y, size;   // lower-left corner in the launch plane, and side length (m)
   uint64_t key;        // pixel index and quadtree path: seeds the jitter
@@ -113,7 +116,7 @@ void for_each_packet(const Frame& f, size_t tile, const uint8_t* mask, Fn&& fn) 
   int idx[16];
   for (int bj = tj; bj < std::min(n, tj + kTile); bj += 4)
     for (int bi = ti; bi < std::min(n, ti + kTile); bi += 4) {
-      if (mask && !mask[size_t(bj / 4) * size_t((n + 3) / 4) + size_t(bi / 4)]) continue;
+      if (mask && !mask[size_t(bj / 4) * size_t(packets_per_side(f)) + size_t(bi / 4)]) continue;
       int count = 0;
       for (int j = bj; j < std::min(n, bj + 4); ++j)
         for (int i = bi; i < std::min(n, bi + 4); ++i) {

@@ -310,7 +310,7 @@ RayPassResult ray_pass(const RayPassInput& in) {
     // hold exact zeros and no edge (the edge of a neighbour's hit lies inside that neighbour).
     if (o.rays == 0) return;
     const int ti = int(t % size_t(f.tiles_x)) * rays::kTile, tj = int(t / size_t(f.tiles_x)) * rays::kTile;
-    const size_t packets_x = size_t((n + 3) / 4);
+    const size_t packets_x = size_t(rays::packets_per_side(f));
     std::vector<Cell> level;
     for (int j = tj; j < std::min(n, tj + rays::kTile); ++j)
       for (int i = ti; i < std::min(n, ti + rays::kTile); ++i) {
@@ -397,7 +397,7 @@ RayPassResult ray_pass(const RayPassInput& in) {
   };
 
   // A pass of a few hundred rays is over before a second thread has woken: threads would only add their wait.
-  size_t packets = size_t(f.n + 3) / 4 * size_t(f.n + 3) / 4;
+  size_t packets = size_t(rays::packets_per_side(f)) * size_t(rays::packets_per_side(f));
   if (mask) packets = size_t(std::count(arrays->packets.begin(), arrays->packets.end(), uint8_t(1)));
   if (in.parallel && tiles > 1 && packets >= kParallelPackets) {
     tbb::parallel_for(size_t(0), tiles, phase1);

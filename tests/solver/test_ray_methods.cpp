@@ -85,7 +85,7 @@ TEST(RayMethods, FootprintMaskCoversTheProjectedBox) {
     const rays::Frame f = rays::make_frame(scene, d, scene.radius() / 64, 0);
     std::vector<uint8_t> mask;
     footprint.mask(f, mask);
-    const int m = Footprint::packets_per_side(f);
+    const int m = rays::packets_per_side(f);
     ASSERT_EQ(mask.size(), size_t(m) * m);
     size_t inside = 0, marked = 0;
     for (int j = 0; j < f.n; ++j)
@@ -156,8 +156,9 @@ TEST(RayMethods, FirstLayerIsTheAllHitsWalksFirstLayer) {
   EXPECT_LT(3 * total_first, total_all) << "Aquarius's stacks are deep: the first layer is a small part of them";
 }
 
-// On convex bodies nothing is hidden, so the automatic choice takes the exact sum, which is exact; the first-hit
-// method agrees with it within its own reported error. Box: F = -A_proj S for a black body (Wertz 1978).
+// On convex bodies nothing is hidden, so the automatic choice takes the exact sum; both methods are held to the
+// closed form. Box faces i facing S (c_i = n_i . S > 0): F = -sum A_i c_i [(1 - rho_s) S + (2 rho_s c_i +
+// 2/3 rho_d) n_i] (Wertz 1978), flat-plate drag -C_D sum A_i c_i S.
 TEST(RayMethods, ConvexBodyExactSumAndFirstHitAgree) {
   const fs::path model = fx::model("convex-box", fx::box({-0.5, -0.3, -0.2}, {0.5, 0.3, 0.2}), {0.2, 0.3, 2.2});
   const Geometry g = load_geometry(model);
@@ -170,12 +171,23 @@ TEST(RayMethods, ConvexBodyExactSumAndFirstHitAgree) {
     const DirectionResult ra = automatic.solve(S), rf = first.solve(S);
     EXPECT_EQ(ra.method, SolverMethod::exact_sum) << S.transpose();
     EXPECT_EQ(rf.method, SolverMethod::first_hit);
-    const double proj = 0.6 * 0.4 * std::abs(S.x()) + 1.0 * 0.4 * std::abs(S.y()) + 1.0 * 0.6 * std::abs(S.z());
+    const double area[3] = {0.6 * 0.4, 1.0 * 0.4, 1.0 * 0.6};
+    double proj = 0;
+    Vector3d srp = Vector3d::Zero();
+    for (int a = 0; a < 3; ++a) {
+      const Vector3d n = Vector3d::Unit(a) * (S[a] > 0 ? 1.0 : -1.0);
+      const double c = std::abs(S[a]);
+      proj += area[a] * c;
+      srp -= area[a] * c * ((1 - 0.2) * S + (2 * 0.2 * c + 2.0 / 3.0 * 0.3) * n);
+    }
+    const Vector3d drag = -2.2 * proj * S;
     EXPECT_NEAR(ra.lit_area, proj, 1e-12 * proj);
+    EXPECT_LT((ra.srp.force - srp).norm(), 1e-12 * srp.norm()) << S.transpose();
+    EXPECT_LT((ra.drag.force - drag).norm(), 1e-12 * drag.norm()) << S.transpose();
     EXPECT_NEAR(rf.lit_area, proj, 2e-3 * proj);
-    EXPECT_LE((rf.srp.force - ra.srp.force).norm(), rf.err_srp_force) << S.transpose();
-    EXPECT_LE((rf.drag.force - ra.drag.force).norm(), rf.err_drag_force) << S.transpose();
-    EXPECT_LE((rf.srp.force - ra.srp.force).norm(), 1e-3 * ra.srp.force.norm()) << S.transpose();
+    EXPECT_LE((rf.srp.force - srp).norm(), rf.err_srp_force) << S.transpose();
+    EXPECT_LE((rf.drag.force - drag).norm(), rf.err_drag_force) << S.transpose();
+    EXPECT_LE((rf.srp.force - srp).norm(), 1e-3 * srp.norm()) << S.transpose();
   }
 }
 

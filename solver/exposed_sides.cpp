@@ -98,16 +98,10 @@ void sum_groups(const std::vector<SideGroup>& groups, const std::vector<Material
 }
 
 FacingArea::FacingArea(const std::vector<SideGroup>& groups) {
-  std::map<int, Eigen::Vector3d> bins;
+  std::map<uint32_t, Eigen::Vector3d> bins;
   for (const SideGroup& s : groups) {
-    int axis;
-    const double m = s.normal.cwiseAbs().maxCoeff(&axis);
-    if (!(m > 0.0)) continue;
-    const int a = (axis + 1) % 3, b = (axis + 2) % 3;
-    const int qa = std::clamp(int((s.normal[a] / m + 1.0) * 8.0), 0, 15);
-    const int qb = std::clamp(int((s.normal[b] / m + 1.0) * 8.0), 0, 15);
-    const int key = ((axis * 2 + (s.normal[axis] < 0 ? 1 : 0)) * 16 + qa) * 16 + qb;
-    auto [it, inserted] = bins.emplace(key, Eigen::Vector3d::Zero());
+    if (!(s.normal.cwiseAbs().maxCoeff() > 0.0)) continue;
+    auto [it, inserted] = bins.emplace(cube_map_bin(s.normal, 16), Eigen::Vector3d::Zero());
     it->second += s.area * s.normal;
   }
   for (const auto& [key, v] : bins) bins_.push_back(v);

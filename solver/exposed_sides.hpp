@@ -1,6 +1,7 @@
 #pragma once
 // Exposed facet sides grouped by (normal, material): the exact unshadowed sum that rays then correct for shadows.
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -45,6 +46,19 @@ void add_side(double* acc, bool basis, const Eigen::Vector3d& dir, const Eigen::
 void sum_groups(const std::vector<SideGroup>& groups, const std::vector<Material>& materials, bool basis,
                 const physics::DragEnvironment& env, const Eigen::Vector3d& dir, bool parallel, double* out,
                 bool lee_only = false);
+
+// Cube-map bin of a unit normal: face (6) x per_side x per_side cells of the face's square, row-major. Used for
+// the ray signatures' ~11 deg normal classes (per_side 8) and for FacingArea's bins (16).
+inline uint32_t cube_map_bin(const Eigen::Vector3d& n, int per_side) {
+  int axis;
+  const double m = n.cwiseAbs().maxCoeff(&axis);
+  const int face = axis * 2 + (n[axis] < 0 ? 1 : 0);
+  const int a = (axis + 1) % 3, b = (axis + 2) % 3;
+  const double half = 0.5 * per_side;
+  const int qa = std::clamp(int((n[a] / m + 1.0) * half), 0, per_side - 1);
+  const int qb = std::clamp(int((n[b] / m + 1.0) * half), 0, per_side - 1);
+  return uint32_t((face * per_side + qa) * per_side + qb);
+}
 
 // The projected area of every exposed side facing dir, sum A max(n . dir, 0), to within a few per cent: area
 // vectors binned by normal (cube map, 16 x 16 per face), so a direction costs 1,536 dot products, not one per

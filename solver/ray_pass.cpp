@@ -27,14 +27,7 @@ using rays::RayHits;
 using rays::mix;
 
 // Coarse normal class (cube-map face x 8 x 8, ~11 deg) so a crease in a shadowed surface counts as an edge.
-uint32_t normal_bucket(const Eigen::Vector3d& n) {
-  int axis;
-  const double m = n.cwiseAbs().maxCoeff(&axis);
-  const int face = axis * 2 + (n[axis] < 0 ? 1 : 0);
-  const int a = (axis + 1) % 3, b = (axis + 2) % 3;
-  const int qa = std::clamp(int((n[a] / m + 1.0) * 4.0), 0, 7), qb = std::clamp(int((n[b] / m + 1.0) * 4.0), 0, 7);
-  return uint32_t(face * 64 + qa * 8 + qb);
-}
+uint32_t normal_bucket(const Eigen::Vector3d& n) { return cube_map_bin(n, 8); }
 
 // One ray's shadow signature and integrand (per unit projected area) from its hit list. Signature 0 means no
 // exposed side lies behind the lit surface: the ray's values are all zero and are not written.

@@ -60,10 +60,33 @@ if(NOT FACETRAY_RUNTIME_ONLY)
   target_include_directories(facetray_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(facetray_solver PUBLIC facetray_geometry facetray_runtime TBB::tbb embree)
 
+  # --- builder: table-build orchestration (scheduling, checkpoints, shards and merge, the MPI driver)
+  # MPI is optional: without it the shard path still works and `mpirun ... build` is refused clearly.
+  option(FACETRAY_WITH_MPI "Build the MPI table builder when MPI is found" ON)
+  if(FACETRAY_WITH_MPI)
+    find_package(MPI COMPONENTS C)
+  endif()
+  file(GLOB FACETRAY_BUILDER_SOURCES CONFIGURE_DEPENDS builder/*.cpp)
+  if(MPI_C_FOUND)
+    list(REMOVE_ITEM FACETRAY_BUILDER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/builder/mpi_none.cpp)
+    message(STATUS "facetray: MPI table builds on (${MPI_C_LIBRARIES})")
+  else()
+    list(REMOVE_ITEM FACETRAY_BUILDER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/builder/mpi_build.cpp)
+    message(STATUS "facetray: MPI not found: `mpirun ... facetray build` is refused; --shard and merge work")
+  endif()
+  add_library(facetray_builder ${FACETRAY_BUILDER_SOURCES})
+  target_include_directories(facetray_builder PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(facetray_builder PUBLIC facetray_solver facetray_geometry facetray_runtime TBB::tbb)
+  if(MPI_C_FOUND)
+    target_link_libraries(facetray_builder PRIVATE MPI::MPI_C)
+    # The C API only: mpi.h would otherwise pull in the deprecated C++ bindings, which need their own library.
+    target_compile_definitions(facetray_builder PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+  endif()
+
   # --- the CLI; each cli/cmd_*.cpp registers its own subcommand
   file(GLOB FACETRAY_CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
   add_executable(facetray ${FACETRAY_CLI_SOURCES})
-  target_link_libraries(facetray PRIVATE facetray_solver facetray_geometry facetray_runtime
+  target_link_libraries(facetray PRIVATE facetray_builder facetray_solver facetray_geometry facetray_runtime
                         CLI11::CLI11 nlohmann_json::nlohmann_json PNG::PNG TBB::tbb)
   set_target_properties(facetray PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 endif()

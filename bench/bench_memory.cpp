@@ -17,7 +17,7 @@
 #include "geometry/scene.hpp"
 #include "solver/exposed_sides.hpp"
 #include "solver/solver.hpp"
-#include "solver/table_builder.hpp"
+#include "builder/build.hpp"
 
 using namespace facetray;
 using namespace facetray::bench;

@@ -1,6 +1,6 @@
 // Benchmarks 2 and 4: attitude-table build time, throughput and accuracy reached; thread scaling.
 //
-// build_table (solver/table_builder.hpp) runs exactly as `facetray build` does, checkpoints included. Without
+// build_table (builder/build.hpp) runs exactly as `facetray build` does, checkpoints included. Without
 // --full each model is built on the finest grid of a fixed list whose estimated time fits a budget, and the
 // 1 deg time is extrapolated from the measured direction rate (labelled so); --full builds the 1 deg table.
 #include <tbb/global_control.h>
@@ -15,7 +15,7 @@
 
 #include "bench/common.hpp"
 #include "solver/solver.hpp"
-#include "solver/table_builder.hpp"
+#include "builder/build.hpp"
 #include "tables/exr_io.hpp"
 
 using namespace facetray;

@@ -1,5 +1,6 @@
-// `facetray build MODEL --step DEG --out FILE.exr [--threads N] [--resume] [--basis]`: the attitude table
-// (docs/building-tables.md). Ctrl-C / SIGTERM stop cleanly with a checkpoint and exit status 130.
+// `facetray build MODEL --step DEG --out FILE.exr [--shard K/N] [--threads N] [--resume] [--basis]`: the attitude
+// table (docs/building-tables.md), one shard of it, or under mpirun one table over every rank (docs/cluster.md).
+// Ctrl-C / SIGTERM stop cleanly with a checkpoint and exit status 130.
 #include <atomic>
 #include <csignal>
 #include <iostream>
@@ -10,8 +11,9 @@
 #include "cli/command.hpp"
 #include "cli/ray_options.hpp"
 #include "geometry/geometry.hpp"
-#include "solver/progress.hpp"
-#include "solver/table_builder.hpp"
+#include "builder/progress.hpp"
+#include "builder/build.hpp"
+#include "builder/mpi_build.hpp"
 #include "tables/input_error.hpp"
 #include "tables/text_io.hpp"
 
@@ -21,6 +23,7 @@ namespace {
 struct BuildOptions {
   std::string model;
   std::string out;
+  std::string shard;  // "K/N", empty for the whole table
   double step = 0.0, az_step = 0.0, el_step = 0.0;
   int threads = 0;
   bool resume = false;
@@ -65,6 +68,7 @@ std::string resume_command(const BuildOptions& o) {
   if (o.step > 0.0) c += " --step " + text::shortest(o.step);
   if (o.az_step > 0.0) c += " --az-step " + text::shortest(o.az_step);
   if (o.el_step > 0.0) c += " --el-step " + text::shortest(o.el_step);
+  if (!o.shard.empty()) c += " --shard " + o.shard;
   c += " --out " + o.out;
   if (o.basis) c += " --basis";
   return c + ray_options_text(o.rays) + " --resume";
@@ -93,43 +97,16 @@ Grid grid_from(const BuildOptions& o) {
   return g;
 }
 
-void run(const BuildOptions& o) {
-  const Grid grid = grid_from(o);
-  if (o.threads < 0) throw InputError("build: --threads " + std::to_string(o.threads) + ": expected 0 (all) or more");
-  if (!(o.checkpoint_interval > 0.0))
-    throw InputError("build: --checkpoint-interval: expected a positive number of seconds");
-  const Geometry geometry = load_geometry(o.model);
-  SolverSettings settings = solver_settings(geometry.spec, o.rays);
-  settings.basis = o.basis;
-  for (const auto& w : geometry.warnings) std::cerr << "facetray: warning: " << w << "\n";
+void announce(const BuildOptions& o, const ModelSpec& spec, const Grid& grid, const ShardSpec& shard, int ranks) {
+  const GridNodes nodes(grid);
+  std::cerr << "build: " << spec.name << ": " << grid.n_az() << " x " << grid.n_el() << " = " << grid.size()
+            << " directions (" << nodes.unique_count() << " to solve; the poles and +-180 deg repeat), "
+            << table_channels(spec, o.basis).size() << " channels -> " << o.out
+            << (shard.active() ? " (shard " + shard.text() + ", for `facetray merge`)" : "")
+            << (ranks > 1 ? " on " + std::to_string(ranks) + " MPI ranks" : "") << "\n";
+}
 
-  BuildConfig cfg;
-  cfg.grid = grid;
-  cfg.output = o.out;
-  cfg.threads = o.threads;
-  cfg.resume = o.resume;
-  cfg.checkpoint_interval_s = o.checkpoint_interval;
-  cfg.stop = &g_stop;
-  ProgressPrinter printer(std::cerr, ::isatty(STDERR_FILENO) == 1);
-  bool first = true;
-  if (!o.quiet) {
-    const GridNodes nodes(grid);
-    std::cerr << "build: " << geometry.spec.name << ": " << grid.n_az() << " x " << grid.n_el() << " = "
-              << grid.size() << " directions (" << nodes.unique_count() << " to solve; the poles and +-180 deg"
-              << " repeat), " << table_channels(geometry.spec, o.basis).size() << " channels -> " << o.out << "\n";
-    cfg.progress = [&](const BuildProgress& p) {
-      if (first && p.resumed > 0)
-        std::cerr << "build: resuming: " << p.resumed << "/" << p.total << " directions from the checkpoint\n";
-      first = false;
-      printer(p);
-    };
-  }
-
-  BuildOutcome r;
-  {
-    const StopSignals signals;
-    r = build_table(geometry, settings, cfg);
-  }
+void finish(const BuildOptions& o, const Grid& grid, const ShardSpec& shard, const BuildOutcome& r) {
   if (!r.complete) {
     std::cerr << "build: interrupted: " << r.done << "/" << r.total << " directions saved in "
               << r.checkpoint.string() << "\nbuild: to continue, run: " << resume_command(o) << "\n";
@@ -140,8 +117,74 @@ void run(const BuildOptions& o) {
               << " directions solved did not meet the tolerance at the finest pixel allowed; their `error` "
                  "channel holds the estimate reached\n";
   if (!o.quiet)
-    std::cerr << "build: wrote " << o.out << " (" << grid.n_az() << " x " << grid.n_el() << " directions, "
-              << r.solved << " solved in this run) in " << format_duration(r.seconds) << "\n";
+    std::cerr << "build: wrote " << o.out << " ("
+              << (shard.active() ? "shard " + shard.text() + ": " + std::to_string(r.total) + " of the "
+                                 : std::string())
+              << grid.n_az() << " x " << grid.n_el() << " directions, " << r.solved << " solved in this run) in "
+              << format_duration(r.seconds) << "\n";
+}
+
+void run(const BuildOptions& o) {
+  const Grid grid = grid_from(o);
+  const ShardSpec shard = o.shard.empty() ? ShardSpec{} : parse_shard(o.shard);
+  if (o.threads < 0) throw InputError("build: --threads " + std::to_string(o.threads) + ": expected 0 (all) or more");
+  if (!(o.checkpoint_interval > 0.0))
+    throw InputError("build: --checkpoint-interval: expected a positive number of seconds");
+
+  BuildConfig cfg;
+  cfg.grid = grid;
+  cfg.output = o.out;
+  cfg.shard = shard;
+  cfg.threads = o.threads;
+  cfg.resume = o.resume;
+  cfg.checkpoint_interval_s = o.checkpoint_interval;
+  cfg.stop = &g_stop;
+  ProgressPrinter printer(std::cerr, ::isatty(STDERR_FILENO) == 1);
+  bool first = true;
+  auto progress = [&](const BuildProgress& p) {
+    if (first && p.resumed > 0)
+      std::cerr << "build: resuming: " << p.resumed << "/" << p.total << " directions from the checkpoint\n";
+    first = false;
+    printer(p);
+  };
+  if (!o.quiet) cfg.progress = progress;
+
+  if (launched_ranks() > 1) {  // under mpirun: one table over every rank; only rank 0 speaks
+    const MpiSession mpi;
+    if (mpi.rank() != 0) cfg.progress = nullptr;
+    auto setup = [&] {
+      RankSetup rs;
+      rs.geometry = std::make_unique<Geometry>(load_geometry(o.model));
+      rs.settings = solver_settings(rs.geometry->spec, o.rays);
+      rs.settings.basis = o.basis;
+      if (mpi.rank() == 0) {
+        for (const auto& w : rs.geometry->warnings) std::cerr << "facetray: warning: " << w << "\n";
+        if (!o.quiet) announce(o, rs.geometry->spec, grid, shard, mpi.size());
+      }
+      return rs;
+    };
+    BuildOutcome r;
+    try {
+      const StopSignals signals;
+      r = build_table_mpi(mpi, setup, cfg);
+    } catch (const RankExit& e) {
+      throw CLI::RuntimeError(e.status);
+    }
+    if (mpi.rank() == 0) finish(o, grid, shard, r);
+    return;
+  }
+
+  const Geometry geometry = load_geometry(o.model);
+  SolverSettings settings = solver_settings(geometry.spec, o.rays);
+  settings.basis = o.basis;
+  for (const auto& w : geometry.warnings) std::cerr << "facetray: warning: " << w << "\n";
+  if (!o.quiet) announce(o, geometry.spec, grid, shard, 1);
+  BuildOutcome r;
+  {
+    const StopSignals signals;
+    r = build_table(geometry, settings, cfg);
+  }
+  finish(o, grid, shard, r);
 }
 
 const Command build_command("build", "Build the attitude table of a model over an azimuth x elevation grid",
@@ -151,8 +194,12 @@ const Command build_command("build", "Build the attitude table of a model over a
   sub.add_option("--step", o->step, "Grid step in degrees for azimuth and elevation (must divide 360 and 180)");
   sub.add_option("--az-step", o->az_step, "Azimuth step in degrees (overrides --step; must divide 360)");
   sub.add_option("--el-step", o->el_step, "Elevation step in degrees (overrides --step; must divide 180)");
-  sub.add_option("--out", o->out, "Output table file (.exr); its checkpoint is FILE.partial")->required();
-  sub.add_option("--threads", o->threads, "Worker threads (0 = every core)");
+  sub.add_option("--out", o->out, "Output table file (.exr), or with --shard the shard file; its checkpoint is "
+                 "FILE.partial")->required();
+  sub.add_option("--shard", o->shard, "K/N: build only shard K (0-based) of N, for `facetray merge` "
+                 "(docs/cluster.md)");
+  sub.add_option("--threads", o->threads, "Worker threads (0 = every core; under mpirun, per rank: the cores "
+                 "divided by the ranks on the machine)");
   sub.add_flag("--resume", o->resume, "Continue from the checkpoint FILE.partial left by an interrupted build");
   sub.add_flag("--basis", o->basis, "Also store per-material basis channels (recombine for new coefficients)");
   add_ray_options(sub, o->rays);

@@ -89,6 +89,8 @@ double Solver::finest_pixel(double R, int k) const {
   return 2.0 * (R * (1.0 + 1e-6) + 1e-9) / std::max(1.0, n - 1.0);
 }
 
+double Solver::expected_cost(const Eigen::Vector3d& dir) const { return (*drag_->facing)(dir.normalized()); }
+
 DirectionResult Solver::solve(const Eigen::Vector3d& dir_in) const {
   const double len = dir_in.norm();
   if (!std::isfinite(len) || len == 0.0) throw InputError("direction must be a finite nonzero vector");

@@ -94,6 +94,10 @@ class Solver {
   // Thread-safe; identical results for any thread count. dir need not be normalised but must be finite, nonzero.
   DirectionResult solve(const Eigen::Vector3d& dir) const;
 
+  // What solve(dir) is expected to cost relative to this model's other directions, for scheduling table shards
+  // and MPI ranks (never for results): the exposed area facing dir (m^2), which bounds the hits a pass collects.
+  double expected_cost(const Eigen::Vector3d& dir) const;
+
   const Geometry& geometry() const { return geometry_; }
   const SolverSettings& settings() const { return settings_; }
   const Scene& scene() const { return *scene_; }

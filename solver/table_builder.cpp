@@ -1,30 +1,13 @@
-// Table builder: unique grid directions solved in parallel with TBB, progress and periodic checkpoints on the
-// calling thread, then one deterministic EXR write.
+// What a table holds per grid node: unique directions, channels, values, model hash and metadata.
 #include "solver/table_builder.hpp"
 
-#include <tbb/blocked_range.h>
-#include <tbb/global_control.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
-
 #include <algorithm>
-#include <chrono>
-#include <condition_variable>
 #include <cstring>
-#include <exception>
 #include <fstream>
-#include <memory>
-#include <mutex>
 #include <nlohmann/json.hpp>
-#include <numeric>
-#include <optional>
 #include <sstream>
-#include <thread>
 
-#include "facetray/version.hpp"
-#include "solver/checkpoint.hpp"
 #include "solver/facet_laws.hpp"
-#include "tables/exr_io.hpp"
 #include "tables/input_error.hpp"
 
 namespace facetray {
@@ -186,224 +169,24 @@ std::map<std::string, std::string> table_metadata(const ModelSpec& spec, const S
           {meta::solver_settings, solver_settings_json(s)}};
 }
 
-fs::path checkpoint_path(const fs::path& output) {
-  fs::path p = output;
-  p += ".partial";
-  return p;
-}
-
-// ---------------------------------------------------------------------------------------------- the build
-
-namespace {
-
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-// Unique directions in a golden-ratio stride order: every stretch of the work samples the whole sphere, so the
-// rate (and the ETA) is representative from the start. Order never changes results.
-std::vector<size_t> work_order(const std::vector<uint8_t>& done_flags) {
-  const size_t n = done_flags.size();
-  size_t stride = std::max<size_t>(1, static_cast<size_t>(0.6180339887498949 * static_cast<double>(n)));
-  while (std::gcd(stride, n) != 1) ++stride;
-  std::vector<size_t> order;
-  order.reserve(n);
-  for (size_t k = 0; k < n; ++k) {
-    const size_t u = static_cast<size_t>((static_cast<unsigned __int128>(k) * stride) % n);
-    if (!done_flags[u]) order.push_back(u);
-  }
-  return order;
-}
-
-void check_grid(const Grid& g) {
-  if (!g.valid() || g.az_step_deg < kMinGridStepDeg || g.el_step_deg < kMinGridStepDeg) {
-    std::ostringstream s;
-    s.precision(17);
-    s << "grid: azimuth step " << g.az_step_deg << " deg and elevation step " << g.el_step_deg
-      << " deg must divide 360 and 180 and be at least " << kMinGridStepDeg << " deg";
-    throw InputError(s.str());
-  }
-}
-
-}  // namespace
-
-BuildOutcome build_table(const Geometry& geometry, SolverSettings settings, const BuildConfig& cfg) {
-  const Clock::time_point t0 = Clock::now();
-  settings.parallel = false;  // parallel over directions; nesting would only oversubscribe
-  check_grid(cfg.grid);
-  if (cfg.output.empty()) throw InputError("build: no output file given");
-  const fs::path folder = cfg.output.has_parent_path() ? cfg.output.parent_path() : fs::path(".");
-  if (!fs::is_directory(folder))
-    throw InputError(cfg.output.string() + ": output folder " + folder.string() + " does not exist");
-  if (fs::is_directory(cfg.output)) throw InputError(cfg.output.string() + ": is a folder, expected a file name");
-
-  // --threads caps everything from here on, the Embree scene build in the Solver included.
-  std::optional<tbb::global_control> cap;
-  if (cfg.threads > 0) cap.emplace(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(cfg.threads));
-
-  const ModelSpec& spec = geometry.spec;
-  const GridNodes nodes(cfg.grid);
-  const size_t U = nodes.unique_count(), N = cfg.grid.size();
-  const std::vector<std::string> channels = table_channels(spec, settings.basis);
-  const size_t C = channels.size();
-  const std::string hash = model_hash(spec, settings);
-  const CheckpointHeader header{FACETRAY_VERSION, hash, solver_settings_json(settings), cfg.grid.az_step_deg,
-                                cfg.grid.el_step_deg, U, channels};
-  const fs::path ckpt = checkpoint_path(cfg.output);
-
-  std::vector<float> values(U * C, 0.0f);
-  std::unique_ptr<std::atomic<uint8_t>[]> done(new std::atomic<uint8_t>[U]);
-  std::vector<uint8_t> done_at_start(U, 0);
-  size_t resumed = 0;
-  if (fs::exists(ckpt)) {
-    if (!cfg.resume)
-      throw InputError(ckpt.string() + ": a checkpoint of an interrupted build of this table exists: resume it "
-                       "(--resume) or delete it to start over");
-    Checkpoint cp = read_checkpoint(ckpt);
-    check_resumable(cp.header, header, ckpt);
-    values = std::move(cp.values);
-    done_at_start = std::move(cp.done);
-  }
-  for (size_t u = 0; u < U; ++u) {
-    done[u].store(done_at_start[u], std::memory_order_relaxed);
-    if (done_at_start[u]) resumed += nodes.multiplicity(u);
-  }
-
-  const Solver solver(geometry, settings);
-  const std::vector<size_t> todo = work_order(done_at_start);
-
-  // A stop that arrived while the scene was built (a Ctrl-C during loading) starts no work at all.
-  std::atomic<bool> cancel{cfg.stop != nullptr && cfg.stop->load()};
-  std::atomic<size_t> nodes_done{resumed}, solved{0}, untolerated{0};
-  std::exception_ptr error;
-  std::mutex m;
-  std::condition_variable cv;
-  bool finished = false;
-  tbb::task_arena arena(cfg.threads > 0 ? cfg.threads : tbb::task_arena::automatic);
-  const Clock::time_point t_work = Clock::now();  // the rate counts solving only, not loading and the scene build
-  std::thread worker([&] {
-    try {
-      arena.execute([&] {
-        tbb::parallel_for(tbb::blocked_range<size_t>(0, todo.size()), [&](const tbb::blocked_range<size_t>& r) {
-          for (size_t k = r.begin(); k != r.end(); ++k) {
-            if (cancel.load(std::memory_order_relaxed)) return;  // in-flight directions finish; no new ones
-            const size_t u = todo[k];
-            const DirectionResult res = solver.solve(nodes.direction(u));
-            if (!res.tolerance_met) untolerated.fetch_add(1, std::memory_order_relaxed);
-            direction_values(res, settings.basis, values.data() + u * C);
-            done[u].store(1, std::memory_order_release);  // publishes the values to the checkpoint writer
-            nodes_done.fetch_add(nodes.multiplicity(u), std::memory_order_relaxed);
-            solved.fetch_add(1, std::memory_order_relaxed);
-          }
-        });
-      });
-    } catch (...) {
-      error = std::current_exception();
-    }
-    std::lock_guard<std::mutex> lock(m);
-    finished = true;
-    cv.notify_all();
-  });
-
-  BuildProgress p;
-  p.stopping = cancel.load();
-  p.total = N;
-  p.resumed = resumed;
-  auto report = [&](bool final) {
-    if (!cfg.progress) return;
-    p.done = nodes_done.load(std::memory_order_relaxed);
-    p.elapsed_s = seconds_since(t_work);
-    p.final = final;
-    cfg.progress(p);
-  };
-  Clock::time_point last_ckpt = Clock::now(), last_report = Clock::now() - std::chrono::hours(1);
-  double write_cost = 0.0;
-  size_t solved_at_ckpt = 0;
-  auto checkpoint = [&] {
-    const Clock::time_point t = Clock::now();
-    solved_at_ckpt = solved.load(std::memory_order_relaxed);
-    write_checkpoint(ckpt, header, done.get(), values.data());
-    write_cost = seconds_since(t);
-    last_ckpt = Clock::now();
-  };
-
-  try {
-    for (;;) {
-      {
-        std::unique_lock<std::mutex> lock(m);
-        const double wait = std::clamp(cfg.progress_interval_s, 0.01, 0.1);
-        if (cv.wait_for(lock, std::chrono::duration<double>(wait), [&] { return finished; })) break;
-      }
-      if (!p.stopping && cfg.stop && cfg.stop->load(std::memory_order_relaxed)) {
-        p.stopping = true;
-        cancel.store(true, std::memory_order_relaxed);
-      }
-      if (seconds_since(last_report) >= cfg.progress_interval_s) {
-        report(false);
-        last_report = Clock::now();
-      }
-      // Periodic, but never more than ~5% of the time spent writing (large basis tables).
-      const double interval = std::max(cfg.checkpoint_interval_s, 20.0 * write_cost);
-      if (!p.stopping && seconds_since(last_ckpt) >= interval && solved.load() > solved_at_ckpt) checkpoint();
-    }
-  } catch (...) {
-    cancel.store(true);
-    worker.join();
-    throw;
-  }
-  worker.join();
-
-  BuildOutcome out;
-  out.total = N;
-  out.resumed = resumed;
-  out.solved = solved.load();
-  out.tolerance_not_met = untolerated.load();
-  out.done = nodes_done.load();
-  out.checkpoint = ckpt;
-  if (error) {
-    // Keep what was finished before the failure, then report the failure itself.
-    try {
-      if (out.solved > 0) write_checkpoint(ckpt, header, done.get(), values.data());
-    } catch (const std::exception&) {
-    }
-    std::rethrow_exception(error);
-  }
-  if (out.done < N) {  // stopped: every finished direction goes into the checkpoint
-    checkpoint();
-    out.seconds = seconds_since(t0);
-    report(true);
-    return out;
-  }
-
+TableData table_from_unique(const GridNodes& nodes, const std::vector<std::string>& channels,
+                            const std::vector<float>& values, std::map<std::string, std::string> metadata,
+                            const Eigen::Vector3d& reference_point) {
+  const Grid& grid = nodes.grid();
+  const size_t N = grid.size(), C = channels.size();
   TableData t;
-  t.grid = cfg.grid;
+  t.grid = grid;
   t.channels = channels;
   t.values.assign(C * N, 0.0f);
-  for (int j = 0; j < cfg.grid.n_el(); ++j)
-    for (int i = 0; i < cfg.grid.n_az(); ++i) {
+  for (int j = 0; j < grid.n_el(); ++j)
+    for (int i = 0; i < grid.n_az(); ++i) {
       const float* v = values.data() + nodes.unique_of(i, j) * C;
-      const size_t at = cfg.grid.index(i, j);
+      const size_t at = grid.index(i, j);
       for (size_t c = 0; c < C; ++c) t.values[c * N + at] = v[c];
     }
-  t.metadata = table_metadata(spec, settings, hash);
-  t.reference_point = spec.reference_point;
-  try {
-    write_exr(t, cfg.output);
-  } catch (...) {
-    try {  // the work is kept: a --resume only has to write the file
-      if (out.solved > 0) write_checkpoint(ckpt, header, done.get(), values.data());
-    } catch (const std::exception&) {
-    }
-    throw;
-  }
-  std::error_code ec;
-  fs::remove(ckpt, ec);
-  fs::path tmp = ckpt;
-  tmp += ".tmp";
-  fs::remove(tmp, ec);
-  out.complete = true;
-  out.seconds = seconds_since(t0);
-  report(true);
-  return out;
+  t.metadata = std::move(metadata);
+  t.reference_point = reference_point;
+  return t;
 }
 
 }  // namespace facetray

@@ -1,11 +1,9 @@
 #pragma once
-// The attitude-table builder (docs/building-tables.md): solves every direction of an az x el grid in parallel,
-// checkpoints its progress so any interruption can be resumed, and writes a deterministic EXR table.
-#include <atomic>
+// What one grid node of an attitude table holds (docs/building-tables.md): the grid's unique directions, the
+// channel list, each direction's values, the model hash and metadata. builder/ schedules the nodes and writes files.
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
-#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -59,44 +57,11 @@ std::string solver_settings_json(const SolverSettings& s);
 std::map<std::string, std::string> table_metadata(const ModelSpec& spec, const SolverSettings& s,
                                                   const std::string& hash);
 
-// What the builder reports ~10 times a second (and once at the end), on the thread that called build_table.
-struct BuildProgress {
-  size_t done = 0;           // grid nodes finished, resumed ones included
-  size_t total = 0;          // grid nodes in the table
-  size_t resumed = 0;        // grid nodes taken from the checkpoint at start
-  double elapsed_s = 0.0;    // since this run started solving (after loading and the scene build)
-  bool stopping = false;     // a stop was requested; in-flight directions are finishing
-  bool final = false;        // last report of this run
-};
-
-struct BuildConfig {
-  Grid grid;
-  std::filesystem::path output;      // the .exr table; the checkpoint is checkpoint_path(output)
-  int threads = 0;                   // 0 = every core
-  bool resume = false;               // continue from the checkpoint if there is one
-  double checkpoint_interval_s = 5.0;  // at least this often (and never more than 5% of the time goes to writing)
-  double progress_interval_s = 0.1;
-  const std::atomic<bool>* stop = nullptr;  // set (e.g. by a signal handler) to stop cleanly and checkpoint
-  std::function<void(const BuildProgress&)> progress;
-};
-
-struct BuildOutcome {
-  bool complete = false;     // the table was written and the checkpoint removed
-  size_t done = 0, total = 0;  // grid nodes
-  size_t resumed = 0;        // grid nodes taken from a checkpoint
-  size_t solved = 0;         // unique directions solved in this run
-  size_t tolerance_not_met = 0;  // of those, directions whose error estimate missed the tolerance
-  double seconds = 0.0;
-  std::filesystem::path checkpoint;  // where progress was saved when !complete
-};
-
-// FILE.exr -> FILE.exr.partial
-std::filesystem::path checkpoint_path(const std::filesystem::path& output);
-
-// Builds the table of `geometry` for `settings` (settings.parallel is forced off: parallelism is over directions)
-// and writes it to cfg.output atomically. Returns complete = false when cfg.stop was set; the checkpoint then
-// holds every finished direction. Throws InputError on a bad grid, an unusable or mismatched checkpoint, or a
-// file that cannot be written; a checkpoint is written first whenever any direction finished.
-BuildOutcome build_table(const Geometry& geometry, SolverSettings settings, const BuildConfig& cfg);
+// The table of a grid from one row of values per unique direction (unique * channels floats, direction-major),
+// each copied to every grid node that holds that direction: the one layout every build path writes, so a
+// one-process build, merged shards and an MPI build give the same bytes.
+TableData table_from_unique(const GridNodes& nodes, const std::vector<std::string>& channels,
+                            const std::vector<float>& values, std::map<std::string, std::string> metadata,
+                            const Eigen::Vector3d& reference_point);
 
 }  // namespace facetray

@@ -22,6 +22,7 @@
 
 
 #include "facetray/version.hpp"
+#include "tables/builder_files.hpp"
 #include "tables/input_error.hpp"
 #include "tables/text_io.hpp"
 
@@ -179,7 +180,10 @@ const A& required_attribute(const Imf::Header& h, const std::string& name, const
 }
 
 TableData decode(const std::string& bytes, const std::string& file) {
-  if (!has_exr_magic(bytes)) throw InputError(file + ": not an OpenEXR file (bad magic number)");
+  if (!has_exr_magic(bytes)) {
+    refuse_builder_file(file);
+    throw InputError(file + ": not an OpenEXR file (bad magic number)");
+  }
   MemoryIStream stream(bytes, file);
   Imf::InputFile in(stream, 0);  // 0 threads: the runtime starts no hidden thread pools
   const Imf::Header& h = in.header();
@@ -319,7 +323,10 @@ TableData read_exr(const fs::path& path) {
 std::vector<std::pair<std::string, std::string>> read_exr_attributes(const fs::path& path) {
   const std::string file = path.string();
   const std::string bytes = read_bytes(path);
-  if (!has_exr_magic(bytes)) throw InputError(file + ": not an OpenEXR file (bad magic number)");
+  if (!has_exr_magic(bytes)) {
+    refuse_builder_file(file);
+    throw InputError(file + ": not an OpenEXR file (bad magic number)");
+  }
   std::vector<std::pair<std::string, std::string>> out;
   try {
     MemoryIStream stream(bytes, file);

@@ -10,6 +10,7 @@
 
 #include "tables/csv_io.hpp"
 #include "tables/exr_io.hpp"
+#include "tables/builder_files.hpp"
 #include "tables/input_error.hpp"
 
 namespace facetray {
@@ -47,6 +48,7 @@ void shift_torque(TableData& d, const std::string& force_prefix, const std::stri
 
 Table Table::load(const std::filesystem::path& path) {
   if (is_exr_file(path)) return Table(read_exr(path));
+  refuse_builder_file(path);
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw InputError(path.string() + ": no such table file");
   std::string ext = path.extension().string();

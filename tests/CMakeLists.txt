@@ -20,6 +20,7 @@ endfunction()
 
 facetray_test_suite(geometry facetray_geometry)
 facetray_test_suite(solver facetray_solver facetray_reference)
+facetray_test_suite(builder facetray_builder facetray_solver)
 facetray_test_suite(reference facetray_reference facetray_geometry)
 facetray_test_suite(tables facetray_runtime)
 facetray_test_suite(environment facetray_runtime)

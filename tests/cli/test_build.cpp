@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "tables/exr_io.hpp"
+#include "tests/cli/child_process.hpp"
 #include "tests/solver/build_test_models.hpp"
 
 namespace {
@@ -22,63 +23,22 @@ namespace fs = std::filesystem;
 using facetray::build_test::read_bytes;
 using facetray::build_test::TempDir;
 
-struct Child {
-  pid_t pid = -1;
-  fs::path err;  // stderr goes here
-};
+using facetray::test::Child;
+using facetray::test::contains;
+using facetray::test::Finished;
+using facetray::test::wait_for;
+using facetray::test::wait_until_exists;
 
 // Starts `facetray build ARGS...` with stdout discarded and stderr captured in a file.
 Child start_build(const std::vector<std::string>& args, const fs::path& err) {
   std::vector<std::string> argv = {FACETRAY_EXE, "build"};
   argv.insert(argv.end(), args.begin(), args.end());
-  Child c;
-  c.err = err;
-  c.pid = ::fork();
-  if (c.pid == 0) {
-    const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int o = ::open("/dev/null", O_WRONLY);
-    ::dup2(e, 2);
-    ::dup2(o, 1);
-    std::vector<char*> p;
-    for (auto& a : argv) p.push_back(a.data());
-    p.push_back(nullptr);
-    ::execv(p[0], p.data());
-    ::_exit(127);
-  }
-  return c;
-}
-
-struct Finished {
-  int status = -1;  // exit status, or -1
-  int signal = 0;   // killing signal, or 0
-  std::string err;
-};
-
-Finished wait_for(const Child& c) {
-  Finished f;
-  int raw = 0;
-  if (::waitpid(c.pid, &raw, 0) == c.pid) {
-    if (WIFEXITED(raw)) f.status = WEXITSTATUS(raw);
-    if (WIFSIGNALED(raw)) f.signal = WTERMSIG(raw);
-  }
-  f.err = read_bytes(c.err);
-  return f;
+  return facetray::test::start_child(argv, err);
 }
 
 Finished build_cli(const std::vector<std::string>& args, const fs::path& err) {
   return wait_for(start_build(args, err));
 }
-
-bool wait_until_exists(const fs::path& p, double seconds) {
-  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  while (std::chrono::steady_clock::now() < end) {
-    if (fs::exists(p)) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return false;
-}
-
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
 // The box on a 6 deg grid (1772 solves): about 1.5 s of CPU on one thread, long enough to interrupt after the
 // first 0.2 s checkpoint, short enough for a test.

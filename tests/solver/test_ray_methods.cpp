@@ -16,6 +16,7 @@
 #include "solver/ray_frame.hpp"
 #include "solver/ray_pass.hpp"
 #include "solver/solver.hpp"
+#include "real_models.hpp"
 #include "solver_fixtures.hpp"
 
 using namespace facetray;
@@ -25,22 +26,7 @@ using Eigen::Vector3d;
 
 namespace {
 
-fs::path lro_model() {
-  const fs::path dir = fx::temp_dir("raymethods-lro"), data = FACETRAY_TEST_DATA;
-  std::ostringstream t;
-  t << "name = \"lro\"\nunits = \"m\"\n\n[materials.mli]\nspecular = 0.1\ndiffuse = 0.5\n\n";
-  for (const char* name : {"bus", "SA", "HGA"})
-    t << "[[components]]\nname = \"" << name << "\"\nmesh = \"" << (data / "lro" / (std::string(name) + ".obj")).string()
-      << "\"\nmaterial = \"mli\"\n\n";
-  fx::write_text(dir / "model.toml", t.str());
-  return dir / "model.toml";
-}
-
-Geometry mesh(const std::string& name) {
-  if (name == "aquarius") return load_geometry(fs::path(FACETRAY_TEST_DATA) / "aquarius" / "Aquarius_A.glb");
-  if (name == "lro") return load_geometry(lro_model());
-  return load_geometry(write_sample(fx::temp_dir("raymethods-sample"), SampleOptions{}, true));
-}
+Geometry mesh(const std::string& name) { return fx::real_mesh(name); }
 
 const Vector3d kDirs[] = {Vector3d(0, 0, 1), Vector3d(1, 0, 0), Vector3d(0.3, -0.5, 0.81).normalized(),
                           Vector3d(-0.62, 0.55, -0.56).normalized()};

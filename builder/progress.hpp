@@ -3,7 +3,7 @@
 #include <ostream>
 #include <string>
 
-#include "solver/table_builder.hpp"
+#include "builder/build.hpp"
 
 namespace facetray {
 

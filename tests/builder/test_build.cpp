@@ -12,10 +12,10 @@
 #include <set>
 
 #include "geometry/geometry.hpp"
-#include "solver/checkpoint.hpp"
-#include "solver/progress.hpp"
+#include "builder/checkpoint.hpp"
+#include "builder/progress.hpp"
 #include "solver/solver.hpp"
-#include "solver/table_builder.hpp"
+#include "builder/build.hpp"
 #include "tables/exr_io.hpp"
 #include "tables/input_error.hpp"
 #include "tables/table.hpp"

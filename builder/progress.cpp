@@ -1,5 +1,5 @@
 // Progress bar and log lines for `facetray build`.
-#include "solver/progress.hpp"
+#include "builder/progress.hpp"
 
 #include <cmath>
 #include <cstdio>

@@ -9,7 +9,11 @@
 
 namespace facetray {
 
-inline constexpr uint32_t kCheckpointFormatVersion = 1;
+// 2 added `scope`; version 1 files still read, as scope "all".
+inline constexpr uint32_t kCheckpointFormatVersion = 2;
+
+// The scope of a build of the whole table.
+inline constexpr const char* kScopeAll = "all";
 
 // What a checkpoint must match to be resumed.
 struct CheckpointHeader {
@@ -19,6 +23,7 @@ struct CheckpointHeader {
   double az_step_deg = 0.0, el_step_deg = 0.0;
   uint64_t unique = 0;          // unique directions (GridNodes::unique_count)
   std::vector<std::string> channels;
+  std::string scope = kScopeAll;  // "all", or "shard K/N; " + kPartitionRecipe: what this build must finish
 };
 
 struct Checkpoint {

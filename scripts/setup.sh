@@ -13,6 +13,7 @@ packages=(
   libassimp-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   libtinygltf-dev libdraco-dev libpng-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libopenmpi-dev openmpi-bin
   pybind11-dev python3-pybind11 python3-dev python3-numpy python3-pytest python3-matplotlib
 )
 

@@ -21,3 +21,10 @@ add_test(NAME install_find_package_consumer
     -DCONFIG=$<CONFIG>
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_install_test.cmake)
 set_tests_properties(install_find_package_consumer PROPERTIES TIMEOUT 600 LABELS install)
+
+# The MPI build is tested through mpirun when this facetray has it (scripts/setup.sh installs Open MPI).
+if(TARGET test_cli AND MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
+  target_compile_definitions(test_cli PRIVATE FACETRAY_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+elseif(TARGET test_cli)
+  message(STATUS "facetray: no MPI: the mpirun tests are not built (the refusal without MPI is tested instead)")
+endif()

@@ -1,0 +1,194 @@
+// Cluster builds as users run them (docs/cluster.md): `build --shard K/N` then `merge`, and `mpirun -n R facetray
+// build`, each byte-identical to the one-process table, kill -9 then --resume included; shard files refused by
+// the table readers; bad shard sets refused by merge with the file named.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "tests/cli/child_process.hpp"
+#include "tests/run_cli.hpp"
+#include "tests/solver/build_test_models.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using facetray::build_test::read_bytes;
+using facetray::build_test::TempDir;
+using facetray::test::contains;
+using facetray::test::Finished;
+using facetray::test::run_facetray;
+using facetray::test::wait_for;
+using facetray::test::wait_until_exists;
+
+std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+
+// The box on a 6 deg grid (1772 solves, about 1.5 s of CPU): long enough to kill after the first 0.2 s checkpoint.
+std::vector<std::string> box_args(const fs::path& model, const fs::path& out) {
+  return {"build", model.string(), "--step", "6", "--pixel", "0.03", "--out", out.string(), "--checkpoint-interval",
+          "0.2", "--quiet"};
+}
+
+Finished facetray_cli(std::vector<std::string> args, const fs::path& err) {
+  args.insert(args.begin(), FACETRAY_EXE);
+  return wait_for(facetray::test::start_child(args, err));
+}
+
+class ClusterCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_TRUE(fs::exists(FACETRAY_EXE)) << FACETRAY_EXE;
+    model_ = facetray::build_test::write_box_model(dir_.path);
+    auto args = box_args(model_, dir_ / "one.exr");
+    args.insert(args.end(), {"--threads", "2"});
+    const Finished f = facetray_cli(args, dir_ / "one.err");
+    ASSERT_EQ(f.status, 0) << f.err;
+  }
+  // Shard k of n, built by one process.
+  fs::path shard(uint32_t k, uint32_t n, const std::string& extra = "") {
+    const fs::path out = dir_ / ("part-" + std::to_string(k) + "-of-" + std::to_string(n) + ".exr");
+    auto args = box_args(model_, out);
+    args.insert(args.end(), {"--shard", std::to_string(k) + "/" + std::to_string(n), "--threads", "1"});
+    if (!extra.empty()) args.push_back(extra);
+    const Finished f = facetray_cli(args, dir_ / "shard.err");
+    EXPECT_EQ(f.status, 0) << f.err;
+    return out;
+  }
+  TempDir dir_{"cluster-cli"};
+  fs::path model_;
+};
+
+TEST_F(ClusterCli, ThreeShardsThenMergeGiveTheOneProcessBytes) {
+  const fs::path a = shard(0, 3), b = shard(1, 3), c = shard(2, 3);
+  const auto r = run_facetray("merge " + q(c) + " " + q(a) + " " + q(b) + " --out " + q(dir_ / "merged.exr"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(contains(r.err, "from 3 shards")) << r.err;
+  EXPECT_TRUE(read_bytes(dir_ / "merged.exr") == read_bytes(dir_ / "one.exr")) << "merged table differs";
+}
+
+TEST_F(ClusterCli, KillNineDuringAShardThenResumeGivesTheSameBytes) {
+  const fs::path out = dir_ / "killed.exr", ckpt = dir_ / "killed.exr.partial";
+  auto args = box_args(model_, out);
+  args.insert(args.begin(), FACETRAY_EXE);
+  args.insert(args.end(), {"--shard", "1/2", "--threads", "1"});
+  const auto child = facetray::test::start_child(args, dir_ / "killed.err");
+  ASSERT_TRUE(wait_until_exists(ckpt, 30.0)) << "no checkpoint appeared";
+  ::kill(child.pid, SIGKILL);
+  EXPECT_EQ(wait_for(child).signal, SIGKILL);
+  EXPECT_FALSE(fs::exists(out)) << "a killed shard build must not leave a shard file";
+  args.push_back("--resume");
+  args.erase(args.begin());
+  const Finished f = facetray_cli(args, dir_ / "resumed.err");
+  ASSERT_EQ(f.status, 0) << f.err;
+  EXPECT_FALSE(fs::exists(ckpt));
+  const auto r = run_facetray("merge " + q(shard(0, 2)) + " " + q(out) + " --out " + q(dir_ / "merged.exr"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(read_bytes(dir_ / "merged.exr") == read_bytes(dir_ / "one.exr")) << "resumed shard differs";
+}
+
+TEST_F(ClusterCli, TableReadersRefuseAShardFileAndSayWhatToDo) {
+  const fs::path s = shard(0, 2);
+  for (const std::string cmd : {"info " + q(s), "query " + q(s) + " --dir 1,0,0",
+                                "export " + q(s) + " --format csv --out " + q(dir_ / "x.csv")}) {
+    const auto r = run_facetray(cmd);
+    EXPECT_EQ(r.status, 2) << cmd << "\n" << r.err;
+    EXPECT_TRUE(contains(r.err, "is a facetray shard file")) << cmd << "\n" << r.err;
+    EXPECT_TRUE(contains(r.err, "facetray merge")) << cmd << "\n" << r.err;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "x.csv"));
+}
+
+TEST_F(ClusterCli, MergeAndBuildRefuseBadShardSets) {
+  const fs::path a = shard(0, 3), c = shard(2, 3);
+  auto r = run_facetray("merge " + q(a) + " " + q(c) + " --out " + q(dir_ / "m.exr"));
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "missing shard 1/3")) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "m.exr"));
+  r = run_facetray("merge " + q(a) + " " + q(a) + " --out " + q(dir_ / "m.exr"));
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "repeats shard 0/3")) << r.err;
+  r = run_facetray("merge " + q(dir_ / "one.exr") + " --out " + q(dir_ / "m.exr"));
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "not a facetray shard file")) << r.err;
+  r = run_facetray("build " + q(model_) + " --step 30 --shard 3/3 --out " + q(dir_ / "m.exr"));
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "--shard 3/3")) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "m.exr"));
+}
+
+#ifdef FACETRAY_MPIEXEC
+// mpirun as root needs --allow-run-as-root, more ranks than cores --oversubscribe; single-copy shared memory
+// (CMA) is off because containers often forbid the ptrace it needs.
+std::vector<std::string> mpirun(int ranks) {
+  return {FACETRAY_MPIEXEC, "--allow-run-as-root", "--oversubscribe", "--bind-to", "none", "--mca",
+          "btl_vader_single_copy_mechanism", "none", "-n", std::to_string(ranks), FACETRAY_EXE};
+}
+
+Finished mpi_build(int ranks, std::vector<std::string> args, const fs::path& err) {
+  std::vector<std::string> argv = mpirun(ranks);
+  argv.insert(argv.end(), args.begin(), args.end());
+  return wait_for(facetray::test::start_child(argv, err));
+}
+
+TEST_F(ClusterCli, TwoAndThreeMpiRanksGiveTheOneProcessBytes) {
+  for (int ranks : {2, 3}) {
+    const fs::path out = dir_ / ("mpi" + std::to_string(ranks) + ".exr");
+    auto args = box_args(model_, out);
+    args.erase(std::find(args.begin(), args.end(), "--quiet"));
+    args.insert(args.end(), {"--threads", ranks == 2 ? "2" : "1"});
+    const Finished f = mpi_build(ranks, args, dir_ / "mpi.err");
+    ASSERT_EQ(f.status, 0) << f.err;
+    EXPECT_TRUE(contains(f.err, "on " + std::to_string(ranks) + " MPI ranks")) << f.err;
+    EXPECT_TRUE(contains(f.err, "build: 1891/1891 directions (100.0%)")) << "rank 0 reports the whole run\n" << f.err;
+    EXPECT_TRUE(read_bytes(out) == read_bytes(dir_ / "one.exr")) << ranks << " ranks: table differs";
+  }
+}
+
+// kill -9 of the whole run (mpirun and every rank) at a checkpoint, then --resume on another rank count and on
+// one process: the very same bytes.
+TEST_F(ClusterCli, KillNineUnderMpiThenResumeGivesTheSameBytes) {
+  const fs::path out = dir_ / "mpi-killed.exr", ckpt = dir_ / "mpi-killed.exr.partial";
+  auto args = box_args(model_, out);
+  args.insert(args.end(), {"--threads", "1"});
+  std::vector<std::string> argv = mpirun(2);
+  argv.insert(argv.end(), args.begin(), args.end());
+  const auto child = facetray::test::start_child(argv, dir_ / "mpi-killed.err");
+  ASSERT_TRUE(wait_until_exists(ckpt, 60.0)) << "no checkpoint appeared";
+  ::kill(-child.pid, SIGKILL);  // the process group: mpirun and the ranks it forked
+  wait_for(child);
+  EXPECT_FALSE(fs::exists(out));
+  args.push_back("--resume");
+  const Finished f = mpi_build(3, args, dir_ / "mpi-resumed.err");
+  ASSERT_EQ(f.status, 0) << f.err;
+  EXPECT_TRUE(read_bytes(out) == read_bytes(dir_ / "one.exr")) << "resumed MPI table differs";
+}
+
+TEST_F(ClusterCli, MpiAndShardTogetherAndBadInputOnEveryRankAreOneCleanError) {
+  auto args = box_args(model_, dir_ / "x.exr");
+  args.insert(args.end(), {"--shard", "0/2"});
+  Finished f = mpi_build(2, args, dir_ / "both.err");
+  EXPECT_NE(f.status, 0);
+  EXPECT_TRUE(contains(f.err, "--shard and mpirun")) << f.err;
+  f = mpi_build(2, {"build", (dir_ / "missing.toml").string(), "--step", "30", "--out", (dir_ / "x.exr").string()},
+                dir_ / "missing.err");
+  EXPECT_NE(f.status, 0);
+  EXPECT_TRUE(contains(f.err, "missing.toml")) << f.err;
+  EXPECT_FALSE(fs::exists(dir_ / "x.exr"));
+}
+#else
+// Without MPI a launcher's ranks must not each build the whole table.
+TEST_F(ClusterCli, MpiLaunchWithoutMpiIsRefused) {
+  const auto r = run_facetray("build " + q(model_) + " --step 30 --out " + q(dir_ / "x.exr"), {});
+  (void)r;
+  const auto e = std::system(("OMPI_COMM_WORLD_SIZE=2 '" + std::string(FACETRAY_EXE) + "' build " + q(model_) +
+                              " --step 30 --out " + q(dir_ / "y.exr") + " 2>" + q(dir_ / "y.err")).c_str());
+  EXPECT_EQ(WEXITSTATUS(e), 2);
+  EXPECT_TRUE(contains(read_bytes(dir_ / "y.err"), "built without MPI")) << read_bytes(dir_ / "y.err");
+  EXPECT_FALSE(fs::exists(dir_ / "y.exr"));
+}
+#endif
+
+}  // namespace

@@ -249,29 +249,35 @@ void run_worker(const MpiSession& mpi, const Solver& solver, const GridNodes& no
 
   SolverThreads workers(threads, solver, nodes, pool, on_done);
   bool asked = false;
-  const size_t ahead = 2 * static_cast<size_t>(threads);  // tiles queued here, so no thread waits for the network
+  // Tiles queued here: refilled below one per thread, up to two per thread, so that no thread waits for the
+  // network; results travel with the refill requests (or every half second), so rank 0 sees few messages.
+  const size_t ahead = 2 * static_cast<size_t>(threads), low = static_cast<size_t>(threads);
+  Clock::time_point last_send = Clock::now();
   for (;;) {
     bool idle = true;
     if (workers.error()) abort_run(mpi.rank(), what_of(workers.error()));
-    std::vector<Finished> ready;
-    {
-      std::lock_guard<std::mutex> l(out_m);
-      ready.swap(outbox);
-    }
     const bool closed = pool.closed();
     const size_t queued = pool.queued();
-    const uint32_t want = (!asked && !closed && queued < ahead) ? static_cast<uint32_t>(ahead - queued) : 0;
-    const bool finished = closed && !workers.running() && ready.empty() && [&] {
+    const uint32_t want = (!asked && !closed && queued < low) ? static_cast<uint32_t>(ahead - queued) : 0;
+    const bool finished = closed && !workers.running();  // no thread can add a result any more
+    bool results = false;
+    if (!finished && want == 0 && seconds_since(last_send) >= 0.5) {
       std::lock_guard<std::mutex> l(out_m);
-      return outbox.empty();
-    }();
-    if (!ready.empty() || want > 0 || finished) {
+      results = !outbox.empty();
+    }
+    if (want > 0 || finished || results) {
+      std::vector<Finished> ready;
+      {
+        std::lock_guard<std::mutex> l(out_m);
+        ready.swap(outbox);
+      }
       ByteWriter w;
       w.u32(finished ? 1 : 0);
       w.u32(want);
       w.u32(static_cast<uint32_t>(ready.size()));
       for (const Finished& f : ready) put_result(w, f.tile, f.values, f.untolerated);
       send(w.b, 0, kTagExchange);
+      last_send = Clock::now();
       asked = asked || want > 0;
       idle = false;
       if (finished) break;

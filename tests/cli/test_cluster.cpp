@@ -119,6 +119,44 @@ TEST_F(ClusterCli, MergeAndBuildRefuseBadShardSets) {
   EXPECT_FALSE(fs::exists(dir_ / "m.exr"));
 }
 
+// examples/cluster/slurm-array.sh as submitted, with a stand-in `sbatch` that runs each job at once (array tasks
+// in order, then the merge): the table it leaves is the one-process table, and a resubmission skips done shards.
+TEST_F(ClusterCli, SlurmArrayExampleGivesTheOneProcessTable) {
+  const fs::path bin = dir_ / "bin";
+  fs::create_directories(bin);
+  facetray::build_test::write_text(bin / "sbatch", R"(#!/usr/bin/env bash
+array=""; wrap=""
+while [ $# -gt 0 ]; do
+  case "$1" in --array=*) array="${1#--array=}" ;; --wrap) wrap="$2"; shift ;; esac
+  shift
+done
+if [ -n "$array" ]; then
+  for i in $(seq "${array%-*}" "${array#*-}"); do
+    SLURM_ARRAY_TASK_ID=$i SLURM_CPUS_PER_TASK=1 bash -c "$wrap" >/dev/null || exit 1
+  done
+else
+  bash -c "$wrap" >/dev/null || exit 1
+fi
+echo 4242
+)");
+  fs::permissions(bin / "sbatch", fs::perms::owner_all);
+  const fs::path script = fs::path(FACETRAY_TEST_DATA).parent_path().parent_path() / "examples" / "cluster" /
+                          "slurm-array.sh";
+  const std::string cmd = "PATH=" + q(bin) + ":\"$PATH\" FACETRAY=" + q(FACETRAY_EXE) + " bash " + q(script) + " " +
+                          q(model_) + " 6 " + q(dir_ / "slurm.exr") + " 3 >" + q(dir_ / "slurm.out") + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << read_bytes(dir_ / "slurm.out");
+  EXPECT_TRUE(contains(read_bytes(dir_ / "slurm.out"), "submitted shards 4242")) << read_bytes(dir_ / "slurm.out");
+  // The example passes no ray options: its reference is a one-process build at the model's defaults.
+  const auto r = run_facetray("build " + q(model_) + " --step 6 --out " + q(dir_ / "default.exr") + " --quiet");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(read_bytes(dir_ / "slurm.exr") == read_bytes(dir_ / "default.exr")) << "the example's table differs";
+  // Submitted again: every shard file exists, so no shard is rebuilt, and the merge gives the same table.
+  const auto before = fs::last_write_time(dir_ / "slurm.parts" / "part-0.shard");
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << read_bytes(dir_ / "slurm.out");
+  EXPECT_EQ(fs::last_write_time(dir_ / "slurm.parts" / "part-0.shard"), before);
+  EXPECT_TRUE(read_bytes(dir_ / "slurm.exr") == read_bytes(dir_ / "default.exr"));
+}
+
 #ifdef FACETRAY_MPIEXEC
 // mpirun as root needs --allow-run-as-root, more ranks than cores --oversubscribe; single-copy shared memory
 // (CMA) is off because containers often forbid the ptrace it needs.

@@ -57,4 +57,37 @@ uint64_t fnv1a64(const char* p, size_t n) {
   return h;
 }
 
+void verify_digest(const std::string& bytes, const std::string& corrupt) {
+  if (bytes.size() < 8) throw InputError(corrupt);
+  uint64_t sum;
+  std::memcpy(&sum, bytes.data() + bytes.size() - 8, 8);
+  if (sum != fnv1a64(bytes.data(), bytes.size() - 8)) throw InputError(corrupt);
+}
+
+void write_identity(ByteWriter& w, const TableIdentity& id) {
+  w.str(id.facetray_version);
+  w.str(id.model_hash);
+  w.str(id.solver_settings);
+  w.f64(id.az_step_deg);
+  w.f64(id.el_step_deg);
+  w.u64(id.unique);
+  w.u32(static_cast<uint32_t>(id.channels.size()));
+  for (const auto& c : id.channels) w.str(c);
+}
+
+TableIdentity read_identity(ByteReader& r) {
+  constexpr uint32_t kMaxChannels = 1u << 16;
+  TableIdentity id;
+  id.facetray_version = r.str();
+  id.model_hash = r.str();
+  id.solver_settings = r.str();
+  id.az_step_deg = r.f64();
+  id.el_step_deg = r.f64();
+  id.unique = r.u64();
+  const uint32_t c = r.u32();
+  if (c == 0 || c > kMaxChannels) throw InputError(r.corrupt);
+  for (uint32_t k = 0; k < c; ++k) id.channels.push_back(r.str());
+  return id;
+}
+
 }  // namespace facetray

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "tables/input_error.hpp"
 
@@ -20,6 +21,9 @@ std::string read_whole_file(const std::filesystem::path& path, const std::string
 
 // FNV-1a 64 (Fowler, Noll, Vo): the trailing digest of builder files, which detects a torn or corrupted file.
 uint64_t fnv1a64(const char* p, size_t n);
+
+// Throws InputError(corrupt) unless the file's last 8 bytes are the FNV-1a 64 of the bytes before them.
+void verify_digest(const std::string& bytes, const std::string& corrupt);
 
 // Raw float / double bytes are written as the host holds them; every supported host is little-endian.
 static_assert(std::endian::native == std::endian::little, "builder files are little-endian");
@@ -66,5 +70,20 @@ struct ByteReader {
   }
   size_t left() const { return b.size() - pos; }
 };
+
+// What identifies one table build, the common first fields of checkpoints and shard files.
+struct TableIdentity {
+  std::string facetray_version;
+  std::string model_hash;
+  std::string solver_settings;  // solver_settings_json()
+  double az_step_deg = 0.0, el_step_deg = 0.0;
+  uint64_t unique = 0;          // the table's unique directions (GridNodes::unique_count)
+  std::vector<std::string> channels;
+};
+
+// In that order: three strings, two f64, a u64, a u32 count and the channel names.
+void write_identity(ByteWriter& w, const TableIdentity& id);
+// InputError(r.corrupt) on a count beyond any real table (no channels, or more than 2^16).
+TableIdentity read_identity(ByteReader& r);
 
 }  // namespace facetray

@@ -67,8 +67,9 @@ BuildPlan plan_build(const Geometry& geometry, const SolverSettings& settings, c
   p.hash = model_hash(spec, settings);
   const std::string scope =
       cfg.shard.active() ? "shard " + cfg.shard.text() + "; " + kPartitionRecipe : std::string(kScopeAll);
-  p.header = CheckpointHeader{FACETRAY_VERSION, p.hash, solver_settings_json(settings), cfg.grid.az_step_deg,
-                              cfg.grid.el_step_deg, U, p.channels, scope};
+  p.header = CheckpointHeader{{FACETRAY_VERSION, p.hash, solver_settings_json(settings), cfg.grid.az_step_deg,
+                               cfg.grid.el_step_deg, U, p.channels},
+                              scope};
   p.checkpoint = checkpoint_path(cfg.output);
 
   p.values.assign(U * p.width(), 0.0f);
@@ -109,9 +110,8 @@ void write_build_output(const BuildPlan& p, const Geometry& geometry, const Solv
   try {
     if (cfg.shard.active()) {
       Shard s;
-      s.header = ShardHeader{p.header.facetray_version, p.hash, p.header.solver_settings, cfg.grid.az_step_deg,
-                             cfg.grid.el_step_deg, p.unique(), p.channels, std::move(metadata),
-                             geometry.spec.reference_point, cfg.shard.index, cfg.shard.count, kPartitionRecipe};
+      s.header = ShardHeader{p.header, std::move(metadata), geometry.spec.reference_point, cfg.shard.index,
+                             cfg.shard.count, kPartitionRecipe};
       const size_t C = p.width();
       for (size_t u = 0; u < p.unique(); ++u) {
         if (!p.in_scope[u]) continue;
@@ -142,6 +142,48 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+}  // namespace
+
+BuildMonitor::BuildMonitor(BuildPlan& plan, const BuildConfig& cfg, const std::atomic<size_t>& nodes_done,
+                           const std::atomic<size_t>& solved, bool stopping)
+    : plan_(plan), cfg_(cfg), nodes_done_(nodes_done), solved_(solved) {
+  progress_.stopping = stopping;
+  progress_.total = plan.scope_total;
+  progress_.resumed = plan.resumed;
+}
+
+bool BuildMonitor::stop_requested() {
+  if (!progress_.stopping && cfg_.stop && cfg_.stop->load(std::memory_order_relaxed)) progress_.stopping = true;
+  return progress_.stopping;
+}
+
+void BuildMonitor::report(bool final) {
+  if (!cfg_.progress) return;
+  progress_.done = nodes_done_.load(std::memory_order_relaxed);
+  progress_.elapsed_s = seconds_since(t_work_);  // the rate counts solving only, not loading and the scene build
+  progress_.final = final;
+  cfg_.progress(progress_);
+}
+
+void BuildMonitor::checkpoint() {
+  const Clock::time_point t = Clock::now();
+  solved_at_ckpt_ = solved_.load();
+  write_checkpoint(plan_.checkpoint, plan_.header, plan_.done.get(), plan_.values.data());
+  write_cost_ = seconds_since(t);
+  last_ckpt_ = Clock::now();
+}
+
+void BuildMonitor::tick() {
+  if (seconds_since(last_report_) >= cfg_.progress_interval_s) {
+    report(false);
+    last_report_ = Clock::now();
+  }
+  const double interval = std::max(cfg_.checkpoint_interval_s, 20.0 * write_cost_);
+  if (!progress_.stopping && seconds_since(last_ckpt_) >= interval && solved_.load() > solved_at_ckpt_) checkpoint();
+}
+
+namespace {
 
 // Unique directions in a golden-ratio stride order: every stretch of the work samples the whole sphere, so the
 // rate (and the ETA) is representative from the start. Order never changes results.
@@ -184,7 +226,6 @@ BuildOutcome build_table(const Geometry& geometry, SolverSettings settings, cons
   std::condition_variable cv;
   bool finished = false;
   tbb::task_arena arena(cfg.threads > 0 ? cfg.threads : tbb::task_arena::automatic);
-  const Clock::time_point t_work = Clock::now();  // the rate counts solving only, not loading and the scene build
   std::thread worker([&] {
     try {
       arena.execute([&] {
@@ -209,27 +250,7 @@ BuildOutcome build_table(const Geometry& geometry, SolverSettings settings, cons
     cv.notify_all();
   });
 
-  BuildProgress p;
-  p.stopping = cancel.load();
-  p.total = plan.scope_total;
-  p.resumed = plan.resumed;
-  auto report = [&](bool final) {
-    if (!cfg.progress) return;
-    p.done = nodes_done.load(std::memory_order_relaxed);
-    p.elapsed_s = seconds_since(t_work);
-    p.final = final;
-    cfg.progress(p);
-  };
-  Clock::time_point last_ckpt = Clock::now(), last_report = Clock::now() - std::chrono::hours(1);
-  double write_cost = 0.0;
-  size_t solved_at_ckpt = 0;
-  auto checkpoint = [&] {
-    const Clock::time_point t = Clock::now();
-    solved_at_ckpt = solved.load(std::memory_order_relaxed);
-    write_checkpoint(plan.checkpoint, plan.header, plan.done.get(), plan.values.data());
-    write_cost = seconds_since(t);
-    last_ckpt = Clock::now();
-  };
+  BuildMonitor monitor(plan, cfg, nodes_done, solved, cancel.load());
 
   try {
     for (;;) {
@@ -238,17 +259,8 @@ BuildOutcome build_table(const Geometry& geometry, SolverSettings settings, cons
         const double wait = std::clamp(cfg.progress_interval_s, 0.01, 0.1);
         if (cv.wait_for(lock, std::chrono::duration<double>(wait), [&] { return finished; })) break;
       }
-      if (!p.stopping && cfg.stop && cfg.stop->load(std::memory_order_relaxed)) {
-        p.stopping = true;
-        cancel.store(true, std::memory_order_relaxed);
-      }
-      if (seconds_since(last_report) >= cfg.progress_interval_s) {
-        report(false);
-        last_report = Clock::now();
-      }
-      // Periodic, but never more than ~5% of the time spent writing (large basis tables).
-      const double interval = std::max(cfg.checkpoint_interval_s, 20.0 * write_cost);
-      if (!p.stopping && seconds_since(last_ckpt) >= interval && solved.load() > solved_at_ckpt) checkpoint();
+      if (monitor.stop_requested()) cancel.store(true, std::memory_order_relaxed);
+      monitor.tick();
     }
   } catch (...) {
     cancel.store(true);
@@ -273,17 +285,17 @@ BuildOutcome build_table(const Geometry& geometry, SolverSettings settings, cons
     std::rethrow_exception(error);
   }
   if (out.done < out.total) {  // stopped: every finished direction goes into the checkpoint
-    checkpoint();
+    monitor.checkpoint();
     out.seconds = seconds_since(t0);
     out.cpu_seconds = process_cpu_seconds() - cpu0;
-    report(true);
+    monitor.report(true);
     return out;
   }
   write_build_output(plan, geometry, settings, cfg, out.solved);
   out.complete = true;
   out.seconds = seconds_since(t0);
   out.cpu_seconds = process_cpu_seconds() - cpu0;
-  report(true);
+  monitor.report(true);
   return out;
 }
 

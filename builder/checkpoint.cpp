@@ -17,7 +17,6 @@ namespace fs = std::filesystem;
 namespace {
 
 
-constexpr uint32_t kMaxChannels = 1u << 16;
 
 }  // namespace
 
@@ -35,14 +34,7 @@ uint64_t write_checkpoint(const fs::path& path, const CheckpointHeader& h, const
   w.b.reserve(256 + h.unique * (1 + 4 * c));
   w.raw(kCheckpointMagic, 8);
   w.u32(kCheckpointFormatVersion);
-  w.str(h.facetray_version);
-  w.str(h.model_hash);
-  w.str(h.solver_settings);
-  w.f64(h.az_step_deg);
-  w.f64(h.el_step_deg);
-  w.u64(h.unique);
-  w.u32(static_cast<uint32_t>(c));
-  for (const auto& name : h.channels) w.str(name);
+  write_identity(w, h);
   w.str(h.scope);
   w.u64(n_done);
   w.raw(flags.data(), flags.size());
@@ -59,9 +51,7 @@ Checkpoint read_checkpoint(const fs::path& path) {
   const std::string corrupt = file + ": checkpoint is truncated or corrupted (delete it and rebuild)";
   if (bytes.size() < 8 + 8 || std::memcmp(bytes.data(), kCheckpointMagic, 8) != 0)
     throw InputError(file + ": not a facetray checkpoint (bad magic number)");
-  uint64_t sum;
-  std::memcpy(&sum, bytes.data() + bytes.size() - 8, 8);
-  if (sum != fnv1a64(bytes.data(), bytes.size() - 8)) throw InputError(corrupt);
+  verify_digest(bytes, corrupt);
 
   ByteReader r{bytes, corrupt, 8};
   const uint32_t version = r.u32();
@@ -70,15 +60,8 @@ Checkpoint read_checkpoint(const fs::path& path) {
                      std::to_string(kCheckpointFormatVersion) + "); delete it and rebuild");
   Checkpoint cp;
   CheckpointHeader& h = cp.header;
-  h.facetray_version = r.str();
-  h.model_hash = r.str();
-  h.solver_settings = r.str();
-  h.az_step_deg = r.f64();
-  h.el_step_deg = r.f64();
-  h.unique = r.u64();
-  const uint32_t c = r.u32();
-  if (c > kMaxChannels) throw InputError(corrupt);
-  for (uint32_t k = 0; k < c; ++k) h.channels.push_back(r.str());
+  static_cast<TableIdentity&>(h) = read_identity(r);
+  const uint64_t c = h.channels.size();
   if (version >= 2) h.scope = r.str();
   const uint64_t n_done = r.u64();
   // The remaining bytes must be exactly the flags, the values and the digest.

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "builder/binary_file.hpp"
+
 namespace facetray {
 
 // 2 added `scope`; version 1 files still read, as scope "all".
@@ -16,13 +18,7 @@ inline constexpr uint32_t kCheckpointFormatVersion = 2;
 inline constexpr const char* kScopeAll = "all";
 
 // What a checkpoint must match to be resumed.
-struct CheckpointHeader {
-  std::string facetray_version;
-  std::string model_hash;
-  std::string solver_settings;  // solver_settings_json()
-  double az_step_deg = 0.0, el_step_deg = 0.0;
-  uint64_t unique = 0;          // unique directions (GridNodes::unique_count)
-  std::vector<std::string> channels;
+struct CheckpointHeader : TableIdentity {
   std::string scope = kScopeAll;  // "all", or "shard K/N; " + kPartitionRecipe: what this build must finish
 };
 

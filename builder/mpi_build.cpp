@@ -379,30 +379,9 @@ BuildOutcome build_table_mpi(const MpiSession& mpi, const std::function<RankSetu
     nodes_done.fetch_add(nodes.multiplicity(u), std::memory_order_relaxed);
     solved.fetch_add(1, std::memory_order_relaxed);
   };
-  const Clock::time_point t_work = Clock::now();
   bool cancel = cfg.stop != nullptr && cfg.stop->load();
   if (cancel) pool.close(true);
-  BuildProgress prog;
-  prog.total = p.scope_total;
-  prog.resumed = p.resumed;
-  prog.stopping = cancel;
-  auto report = [&](bool final) {
-    if (!cfg.progress) return;
-    prog.done = nodes_done.load(std::memory_order_relaxed);
-    prog.elapsed_s = seconds_since(t_work);
-    prog.final = final;
-    cfg.progress(prog);
-  };
-  Clock::time_point last_ckpt = Clock::now(), last_report = Clock::now() - std::chrono::hours(1);
-  double write_cost = 0.0;
-  size_t solved_at_ckpt = 0;
-  auto checkpoint = [&] {
-    const Clock::time_point t = Clock::now();
-    solved_at_ckpt = solved.load();
-    write_checkpoint(p.checkpoint, p.header, p.done.get(), p.values.data());
-    write_cost = seconds_since(t);
-    last_ckpt = Clock::now();
-  };
+  BuildMonitor monitor(p, cfg, nodes_done, solved, cancel);
   {
     SolverThreads local(threads, *solver, nodes, pool, [&](size_t u, const DirectionResult& r) {
       direction_values(r, basis, p.values.data() + u * C);
@@ -415,7 +394,7 @@ BuildOutcome build_table_mpi(const MpiSession& mpi, const std::function<RankSetu
         bool idle = true;
         if (local.error()) {
           try {
-            checkpoint();
+            monitor.checkpoint();
           } catch (const std::exception&) {
           }
           abort_run(0, what_of(local.error()));
@@ -450,16 +429,11 @@ BuildOutcome build_table_mpi(const MpiSession& mpi, const std::function<RankSetu
           }
           finished_ranks += finished ? 1 : 0;
         }
-        if (!cancel && cfg.stop && cfg.stop->load(std::memory_order_relaxed)) {
-          cancel = prog.stopping = true;
+        if (!cancel && monitor.stop_requested()) {
+          cancel = true;
           pool.close(true);
         }
-        if (seconds_since(last_report) >= cfg.progress_interval_s) {
-          report(false);
-          last_report = Clock::now();
-        }
-        const double interval = std::max(cfg.checkpoint_interval_s, 20.0 * write_cost);
-        if (!cancel && seconds_since(last_ckpt) >= interval && solved.load() > solved_at_ckpt) checkpoint();
+        monitor.tick();
         if (idle) std::this_thread::sleep_for(std::chrono::milliseconds(1));
       }
     } catch (const std::exception& e) {
@@ -478,7 +452,7 @@ BuildOutcome build_table_mpi(const MpiSession& mpi, const std::function<RankSetu
   std::exception_ptr failure;
   try {
     if (out.done < out.total) {
-      checkpoint();
+      monitor.checkpoint();
       status = 130;
     } else {
       write_build_output(p, *rs.geometry, rs.settings, cfg, out.solved);
@@ -492,7 +466,7 @@ BuildOutcome build_table_mpi(const MpiSession& mpi, const std::function<RankSetu
   out.seconds = seconds_since(t0);
   out.cpu_seconds = process_cpu_seconds() - cpu0;
   if (failure) std::rethrow_exception(failure);
-  report(true);
+  monitor.report(true);
   return out;
 }
 

@@ -12,7 +12,7 @@ namespace facetray {
 namespace fs = std::filesystem;
 
 namespace {
-constexpr uint32_t kMaxChannels = 1u << 16, kMaxMetadata = 1u << 10;
+constexpr uint32_t kMaxMetadata = 1u << 10;
 }  // namespace
 
 void write_shard(const fs::path& path, const Shard& s) {
@@ -21,14 +21,7 @@ void write_shard(const fs::path& path, const Shard& s) {
   w.b.reserve(4096 + s.nodes.size() * 8 + s.values.size() * 4);
   w.raw(kShardMagic, 8);
   w.u32(kShardFormatVersion);
-  w.str(h.facetray_version);
-  w.str(h.model_hash);
-  w.str(h.solver_settings);
-  w.f64(h.az_step_deg);
-  w.f64(h.el_step_deg);
-  w.u64(h.unique);
-  w.u32(static_cast<uint32_t>(h.channels.size()));
-  for (const auto& c : h.channels) w.str(c);
+  write_identity(w, h);
   w.u32(static_cast<uint32_t>(h.metadata.size()));
   for (const auto& [k, v] : h.metadata) {
     w.str(k);
@@ -52,9 +45,7 @@ Shard read_shard(const fs::path& path) {
     throw InputError(file + ": not a facetray shard file (bad magic number; shards are written by build --shard)");
   const std::string corrupt = file + ": shard file is truncated or corrupted: build this shard again";
   if (bytes.size() < 16) throw InputError(corrupt);
-  uint64_t sum;
-  std::memcpy(&sum, bytes.data() + bytes.size() - 8, 8);
-  if (sum != fnv1a64(bytes.data(), bytes.size() - 8)) throw InputError(corrupt);
+  verify_digest(bytes, corrupt);
 
   ByteReader r{bytes, corrupt, 8};
   const uint32_t version = r.u32();
@@ -63,15 +54,8 @@ Shard read_shard(const fs::path& path) {
                      std::to_string(kShardFormatVersion) + "): build the shards with one facetray version");
   Shard s;
   ShardHeader& h = s.header;
-  h.facetray_version = r.str();
-  h.model_hash = r.str();
-  h.solver_settings = r.str();
-  h.az_step_deg = r.f64();
-  h.el_step_deg = r.f64();
-  h.unique = r.u64();
-  const uint32_t c = r.u32();
-  if (c == 0 || c > kMaxChannels) throw InputError(corrupt);
-  for (uint32_t k = 0; k < c; ++k) h.channels.push_back(r.str());
+  static_cast<TableIdentity&>(h) = read_identity(r);
+  const uint64_t c = h.channels.size();
   const uint32_t m = r.u32();
   if (m > kMaxMetadata) throw InputError(corrupt);
   for (uint32_t k = 0; k < m; ++k) {

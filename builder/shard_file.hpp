@@ -8,17 +8,13 @@
 #include <string>
 #include <vector>
 
+#include "builder/binary_file.hpp"
+
 namespace facetray {
 
 inline constexpr uint32_t kShardFormatVersion = 1;
 
-struct ShardHeader {
-  std::string facetray_version;
-  std::string model_hash;
-  std::string solver_settings;  // solver_settings_json()
-  double az_step_deg = 0.0, el_step_deg = 0.0;
-  uint64_t unique = 0;          // unique directions of the whole table (GridNodes::unique_count)
-  std::vector<std::string> channels;
+struct ShardHeader : TableIdentity {
   std::map<std::string, std::string> metadata;  // the table's metadata (table_metadata())
   Eigen::Vector3d reference_point = Eigen::Vector3d::Zero();
   uint32_t index = 0, count = 0;  // shard index of count

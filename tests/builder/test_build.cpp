@@ -26,14 +26,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using build_test::read_bytes;
+using build_test::grid_of;
 using build_test::TempDir;
-
-Grid grid_of(double az, double el) {
-  Grid g;
-  g.az_step_deg = az;
-  g.el_step_deg = el;
-  return g;
-}
 
 // Coarse pixels keep every build here well under a second.
 SolverSettings test_settings(const Geometry& g, bool basis = false) {
@@ -310,7 +304,7 @@ TEST(TableBuilder, BadGridAndOutputFolderAreInputErrors) {
 
 TEST(Checkpoint, RoundTripsEveryBitAndOnlyDoneDirections) {
   TempDir dir("ckpt");
-  CheckpointHeader h{"0.1.0", "0123456789abcdef", "{\"pixel\":0.5}", 30.0, 15.0, 3, {"a", "b"}};
+  CheckpointHeader h{{"0.1.0", "0123456789abcdef", "{\"pixel\":0.5}", 30.0, 15.0, 3, {"a", "b"}}};
   std::unique_ptr<std::atomic<uint8_t>[]> done(new std::atomic<uint8_t>[3]);
   done[0] = 1;
   done[1] = 0;

@@ -23,14 +23,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using build_test::read_bytes;
+using build_test::grid_of;
 using build_test::TempDir;
-
-Grid grid_of(double az, double el) {
-  Grid g;
-  g.az_step_deg = az;
-  g.el_step_deg = el;
-  return g;
-}
 
 std::string error_of(const std::function<void()>& f) {
   try {
@@ -115,7 +109,7 @@ TEST(Shards, ShardSpecParsesKOfNAndRefusesTheRest) {
 
 Shard small_shard() {
   Shard s;
-  s.header = ShardHeader{"0.1.0", "0123456789abcdef", "{}", 30, 30, 62, {"a", "b"}, {{"k", "v"}},
+  s.header = ShardHeader{{"0.1.0", "0123456789abcdef", "{}", 30, 30, 62, {"a", "b"}}, {{"k", "v"}},
                          Eigen::Vector3d(0.1, 0.2, 0.3), 1, 3, kPartitionRecipe};
   s.nodes = {3, 7, 61};
   s.values = {1, 2, 3, 4, 5, 6};

@@ -7,6 +7,8 @@
 #include <sstream>
 #include <string>
 
+#include "tables/table_data.hpp"
+
 namespace facetray::build_test {
 
 namespace fs = std::filesystem;
@@ -25,6 +27,14 @@ struct TempDir {
   }
   fs::path operator/(const std::string& f) const { return path / f; }
 };
+
+// The az x el grid with these steps (degrees).
+inline Grid grid_of(double az, double el) {
+  Grid g;
+  g.az_step_deg = az;
+  g.el_step_deg = el;
+  return g;
+}
 
 inline void write_text(const fs::path& p, const std::string& text) {
   std::ofstream(p, std::ios::binary) << text;

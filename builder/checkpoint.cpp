@@ -46,8 +46,10 @@ uint64_t write_checkpoint(const fs::path& path, const CheckpointHeader& h, const
 }
 
 Checkpoint read_checkpoint(const fs::path& path) {
-  const std::string file = path.string();
-  const std::string bytes = read_whole_file(path, "checkpoint");
+  return read_checkpoint_bytes(read_whole_file(path, "checkpoint"), path.string());
+}
+
+Checkpoint read_checkpoint_bytes(const std::string& bytes, const std::string& file) {
   const std::string corrupt = file + ": checkpoint is truncated or corrupted (delete it and rebuild)";
   if (bytes.size() < 8 + 8 || std::memcmp(bytes.data(), kCheckpointMagic, 8) != 0)
     throw InputError(file + ": not a facetray checkpoint (bad magic number)");

@@ -36,6 +36,8 @@ uint64_t write_checkpoint(const std::filesystem::path& path, const CheckpointHea
 
 // Reads and verifies (magic, format version, sizes, trailing FNV-1a 64); InputError naming the file otherwise.
 Checkpoint read_checkpoint(const std::filesystem::path& path);
+// The same from the file's bytes; `name` labels the messages.
+Checkpoint read_checkpoint_bytes(const std::string& bytes, const std::string& name);
 
 // InputError naming the checkpoint and the first field that differs, with what to do about it.
 void check_resumable(const CheckpointHeader& saved, const CheckpointHeader& wanted,

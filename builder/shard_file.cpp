@@ -38,9 +38,9 @@ void write_shard(const fs::path& path, const Shard& s) {
   write_atomically(path, w.b, "shard file");
 }
 
-Shard read_shard(const fs::path& path) {
-  const std::string file = path.string();
-  const std::string bytes = read_whole_file(path, "shard file");
+Shard read_shard(const fs::path& path) { return read_shard_bytes(read_whole_file(path, "shard file"), path.string()); }
+
+Shard read_shard_bytes(const std::string& bytes, const std::string& file) {
   if (bytes.size() < 8 || std::memcmp(bytes.data(), kShardMagic, 8) != 0)
     throw InputError(file + ": not a facetray shard file (bad magic number; shards are written by build --shard)");
   const std::string corrupt = file + ": shard file is truncated or corrupted: build this shard again";

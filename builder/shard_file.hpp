@@ -34,5 +34,7 @@ void write_shard(const std::filesystem::path& path, const Shard& shard);
 // ("truncated or corrupted", "not a facetray shard file", ...) otherwise. Sizes are checked against the file's
 // length before anything is allocated.
 Shard read_shard(const std::filesystem::path& path);
+// The same from the file's bytes; `name` labels the messages.
+Shard read_shard_bytes(const std::string& bytes, const std::string& name);
 
 }  // namespace facetray

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <sstream>
 
 #include "tables/input_error.hpp"
 
@@ -48,15 +49,24 @@ std::vector<Eigen::Vector3d> parse_directions(const std::vector<std::string>& di
   std::vector<Eigen::Vector3d> out;
   for (const auto& arg : dir_args) out.push_back(parse_direction(arg, "--dir"));
   if (dirs_file.empty()) return out;
-  std::ifstream in(dirs_file);
+  std::ifstream in(dirs_file, std::ios::binary);
   if (!in) throw InputError(dirs_file + ": cannot open direction file");
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  if (in.bad()) throw InputError(dirs_file + ": read error");
+  for (const auto& d : parse_direction_text(bytes.str(), dirs_file)) out.push_back(d);
+  return out;
+}
+
+std::vector<Eigen::Vector3d> parse_direction_text(std::string_view bytes, const std::string& name) {
+  std::vector<Eigen::Vector3d> out;
+  std::istringstream in{std::string(bytes)};
   std::string line;
   for (int n = 1; std::getline(in, line); ++n) {
     const std::string body = trim(line.substr(0, line.find('#')));
     if (body.empty()) continue;
-    out.push_back(parse_direction(body, dirs_file + ":" + std::to_string(n)));
+    out.push_back(parse_direction(body, name + ":" + std::to_string(n)));
   }
-  if (in.bad()) throw InputError(dirs_file + ": read error");
   return out;
 }
 

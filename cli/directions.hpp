@@ -2,6 +2,7 @@
 // Direction lists for the CLI (`solve`, `query`): "x,y,z" per --dir and per line of a --dirs file.
 #include <Eigen/Core>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace facetray::cli {
@@ -18,5 +19,7 @@ Eigen::Vector3d parse_direction(const std::string& text, const std::string& wher
 // line or trailing) are skipped. Returns unit vectors. InputError naming "--dir" or "FILE:line" on bad input, or
 // the file when it cannot be opened.
 std::vector<Eigen::Vector3d> parse_directions(const std::vector<std::string>& dir_args, const std::string& dirs_file);
+// The directions of a direction file's bytes (one X,Y,Z per line, '#' comments); `name` labels the messages.
+std::vector<Eigen::Vector3d> parse_direction_text(std::string_view bytes, const std::string& name);
 
 }  // namespace facetray::cli

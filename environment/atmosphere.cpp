@@ -90,9 +90,23 @@ TabulatedAtmosphere TabulatedAtmosphere::builtin() {
   return TabulatedAtmosphere(std::move(h), std::move(rho), "built-in density table (USSA-76 / CIRA-72)");
 }
 
+namespace {
+
+TabulatedAtmosphere from_rows(const std::vector<CsvRow>& rows, const std::string& file);
+
+}  // namespace
+
 TabulatedAtmosphere TabulatedAtmosphere::from_csv(const std::filesystem::path& path) {
-  const std::string file = path.string();
-  const auto rows = read_numeric_csv(path, 2, "altitude_km, density_kg_m3");
+  return from_rows(read_numeric_csv(path, 2, "altitude_km, density_kg_m3"), path.string());
+}
+
+TabulatedAtmosphere TabulatedAtmosphere::from_csv_text(std::string_view bytes, const std::filesystem::path& name) {
+  return from_rows(read_numeric_csv_text(bytes, 2, "altitude_km, density_kg_m3", name), name.string());
+}
+
+namespace {
+
+TabulatedAtmosphere from_rows(const std::vector<CsvRow>& rows, const std::string& file) {
   std::vector<double> h, rho;
   for (const auto& row : rows) {
     const double alt_km = row.values[0], d = row.values[1];
@@ -108,6 +122,8 @@ TabulatedAtmosphere TabulatedAtmosphere::from_csv(const std::filesystem::path& p
   if (h.size() < 2) throw InputError(located(file, 0, "an atmosphere table needs at least two data rows"));
   return TabulatedAtmosphere(std::move(h), std::move(rho), file);
 }
+
+}  // namespace
 
 double TabulatedAtmosphere::density(double altitude_m) const {
   if (!(altitude_m >= h_.front() && altitude_m <= h_.back()))

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -46,6 +47,8 @@ class TabulatedAtmosphere final : public Atmosphere {
   // A CSV of altitude [km], density [kg/m^3]; InputError with file:line for bad rows, altitudes that do not
   // strictly increase and densities that are not positive.
   static TabulatedAtmosphere from_csv(const std::filesystem::path& path);
+  // The same from the file's bytes; `name` labels the messages.
+  static TabulatedAtmosphere from_csv_text(std::string_view bytes, const std::filesystem::path& name);
 
   double density(double altitude_m) const override;
   std::pair<double, double> range_m() const override;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <sstream>
 
 #include "tables/input_error.hpp"
 
@@ -42,10 +43,9 @@ bool parse_number(const std::string& field, double& out) {
 
 }  // namespace
 
-std::vector<CsvRow> read_numeric_csv(const std::filesystem::path& path, size_t columns, const std::string& what) {
-  const std::string file = path.string();
-  std::ifstream in(path);
-  if (!in) throw InputError(located(file, 0, "cannot open file (expected CSV with columns " + what + ")"));
+namespace {
+
+std::vector<CsvRow> parse_rows(std::istream& in, const std::string& file, size_t columns, const std::string& what) {
   std::vector<CsvRow> rows;
   std::string text;
   int line = 0;
@@ -81,6 +81,20 @@ std::vector<CsvRow> read_numeric_csv(const std::filesystem::path& path, size_t c
   }
   if (rows.empty()) throw InputError(located(file, 0, "no data rows (expected columns " + what + ")"));
   return rows;
+}
+
+}  // namespace
+
+std::vector<CsvRow> read_numeric_csv(const std::filesystem::path& path, size_t columns, const std::string& what) {
+  std::ifstream in(path);
+  if (!in) throw InputError(located(path.string(), 0, "cannot open file (expected CSV with columns " + what + ")"));
+  return parse_rows(in, path.string(), columns, what);
+}
+
+std::vector<CsvRow> read_numeric_csv_text(std::string_view bytes, size_t columns, const std::string& what,
+                                          const std::filesystem::path& name) {
+  std::istringstream in{std::string(bytes)};
+  return parse_rows(in, name.string(), columns, what);
 }
 
 }  // namespace facetray::env

@@ -3,6 +3,7 @@
 // so every error can say "file:line: ...".
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace facetray::env {
@@ -17,5 +18,8 @@ struct CsvRow {
 // names the columns for messages, e.g. "altitude_km, density_kg_m3". Throws InputError (file:line) on a missing
 // file, a row with the wrong field count, a field that is not a finite number, or a file with no data rows.
 std::vector<CsvRow> read_numeric_csv(const std::filesystem::path& path, size_t columns, const std::string& what);
+// The same from the file's bytes; `name` labels the messages.
+std::vector<CsvRow> read_numeric_csv_text(std::string_view bytes, size_t columns, const std::string& what,
+                                          const std::filesystem::path& name);
 
 }  // namespace facetray::env

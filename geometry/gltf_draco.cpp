@@ -170,6 +170,13 @@ class Collector {
     std::vector<uint32_t> idx;
     if (prim.indices >= 0) {
       const AccessorView iv = view_of(model_, prim.indices, path_, what + " indices");
+      // glTF 2.0 (3.7.2.1): indices are unsigned byte, short or int scalars; anything else (a float) is refused,
+      // never cast.
+      if (iv.components != 1 || (iv.component_type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
+                                 iv.component_type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+                                 iv.component_type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT))
+        fail(path_, what + ": indices accessor " + std::to_string(prim.indices) + " has component type " +
+                        std::to_string(iv.component_type) + "; glTF indices must be unsigned byte, short or int");
       idx.resize(iv.count);
       for (size_t i = 0; i < iv.count; ++i) idx[i] = static_cast<uint32_t>(iv.get(i, 0));
     } else {
@@ -216,29 +223,69 @@ class Collector {
 
 }  // namespace
 
+void check_glb(std::string_view head, uint64_t file_size, const std::filesystem::path& path) {
+  // GLB (glTF 2.0, "Binary glTF Layout"): magic "glTF", version, total length; then chunk 0 = length, "JSON".
+  if (head.size() < 20 || std::memcmp(head.data(), "glTF", 4) != 0)
+    fail(path, "not a binary glTF file (no 'glTF' magic in a 20-byte header)");
+  uint32_t total, chunk_length, chunk_type;
+  std::memcpy(&total, head.data() + 8, 4);
+  std::memcpy(&chunk_length, head.data() + 12, 4);
+  std::memcpy(&chunk_type, head.data() + 16, 4);
+  if (total > file_size || chunk_length > file_size - 20 || chunk_type != 0x4E4F534Au)
+    fail(path, "GLB header declares " + std::to_string(total) + " bytes and a JSON chunk of " +
+                   std::to_string(chunk_length) + " bytes, but the file has " + std::to_string(file_size) +
+                   " (truncated or corrupted)");
+}
+
+void check_glb_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  char head[20] = {};
+  in.read(head, 20);
+  std::error_code ec;
+  const uint64_t size = std::filesystem::file_size(path, ec);
+  check_glb(std::string_view(head, static_cast<size_t>(in.gcount())), ec ? 0 : size, path);
+}
+
+bool gltf_uses_draco_bytes(std::string_view bytes, bool glb) {
+  std::string_view text = bytes;
+  if (glb) {  // the JSON chunk; check_glb has bounded its length by the file's
+    if (bytes.size() < 20) return false;
+    uint32_t chunk_length;
+    std::memcpy(&chunk_length, bytes.data() + 12, 4);
+    if (chunk_length > bytes.size() - 20) return false;
+    text = bytes.substr(20, chunk_length);
+  }
+  const json j = json::parse(text.begin(), text.end(), nullptr, /*allow_exceptions=*/false);
+  return !j.is_discarded() && j.is_object() && lists_draco(j);
+}
+
 bool gltf_uses_draco(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
   for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   if (ext != ".glb" && ext != ".gltf") return false;
   std::ifstream in(path, std::ios::binary);
   if (!in) return false;
-  std::string text;
+  std::string bytes;
   if (ext == ".glb") {
-    // GLB: 12-byte header, then chunk 0 = (length, 'JSON', json text).
-    unsigned char header[20];
-    if (!in.read(reinterpret_cast<char*>(header), 20)) return false;
-    uint32_t chunk_length, chunk_type;
-    std::memcpy(&chunk_length, header + 12, 4);
-    std::memcpy(&chunk_type, header + 16, 4);
-    if (std::memcmp(header, "glTF", 4) != 0 || chunk_type != 0x4E4F534Au || chunk_length > (1u << 30)) return false;
-    text.resize(chunk_length);
-    if (!in.read(text.data(), chunk_length)) return false;
+    check_glb_file(path);  // before anything the header declares is allocated
+    char head[20];
+    if (!in.read(head, 20)) return false;
+    uint32_t chunk_length;
+    std::memcpy(&chunk_length, head + 12, 4);
+    bytes.assign(head, 20);
+    bytes.resize(20 + size_t(chunk_length));
+    if (!in.read(bytes.data() + 20, chunk_length)) return false;
   } else {
-    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   }
-  const json j = json::parse(text, nullptr, /*allow_exceptions=*/false);
-  return !j.is_discarded() && j.is_object() && lists_draco(j);
+  return gltf_uses_draco_bytes(bytes, ext == ".glb");
 }
+
+namespace {
+
+RawMesh collect_model(tinygltf::Model& model, const std::string& warn, const std::filesystem::path& path);
+
+}  // namespace
 
 RawMesh read_gltf_tinygltf(const std::filesystem::path& path) {
   tinygltf::TinyGLTF loader;
@@ -247,10 +294,31 @@ RawMesh read_gltf_tinygltf(const std::filesystem::path& path) {
   std::string err, warn;
   std::string ext = path.extension().string();
   for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".glb") check_glb_file(path);
   const bool ok = ext == ".glb" ? loader.LoadBinaryFromFile(&model, &err, &warn, path.string())
                                 : loader.LoadASCIIFromFile(&model, &err, &warn, path.string());
   if (!ok) fail(path, "cannot read glTF (tinygltf): " + (err.empty() ? std::string("unknown error") : err));
+  return collect_model(model, warn, path);
+}
 
+RawMesh read_gltf_tinygltf_bytes(const std::string& bytes, bool glb, const std::filesystem::path& path) {
+  tinygltf::TinyGLTF loader;
+  loader.SetImageLoader(ignore_image, nullptr);
+  tinygltf::Model model;
+  std::string err, warn;
+  if (glb) check_glb(bytes, bytes.size(), path);
+  // No base folder: a glTF read from memory must embed its buffers.
+  const bool ok =
+      glb ? loader.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
+                                        static_cast<unsigned>(bytes.size()), "")
+          : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(), static_cast<unsigned>(bytes.size()), "");
+  if (!ok) fail(path, "cannot read glTF (tinygltf): " + (err.empty() ? std::string("unknown error") : err));
+  return collect_model(model, warn, path);
+}
+
+namespace {
+
+RawMesh collect_model(tinygltf::Model& model, const std::string& warn, const std::filesystem::path& path) {
   Collector collect(model, path);
   const Eigen::Matrix4d identity = Eigen::Matrix4d::Identity();
   if (!model.scenes.empty()) {
@@ -273,4 +341,5 @@ RawMesh read_gltf_tinygltf(const std::filesystem::path& path) {
   return mesh;
 }
 
+}  // namespace
 }  // namespace facetray::detail

@@ -20,5 +20,7 @@ struct RawMesh {
 // Reads any format assimp reads; Draco-compressed glTF/GLB goes through tinygltf + draco (assimp#4789).
 // Throws InputError naming the file for unreadable or empty meshes, NaN/Inf vertices and bad indices.
 RawMesh read_mesh(const std::filesystem::path& path);
+// The same from the file's bytes; the extension of `name` picks the format (a glTF must embed its buffers).
+RawMesh read_mesh_bytes(const std::string& bytes, const std::filesystem::path& name);
 
 }  // namespace facetray

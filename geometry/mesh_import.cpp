@@ -29,14 +29,28 @@ std::string lower_extension(const std::filesystem::path& path) {
   return ext;
 }
 
+// No aiProcess_FixInfacingNormals, FindDegenerates or FindInvalidData: winding and degenerates are counted by
+// facetray's own checks (docs/geometry.md), so assimp must pass them through untouched.
+constexpr unsigned kAssimpFlags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices;
+
+RawMesh from_assimp(const aiScene* scene, const std::filesystem::path& path);
+
 RawMesh read_with_assimp(const std::filesystem::path& path) {
   Assimp::Importer importer;
-  // No aiProcess_FixInfacingNormals, FindDegenerates or FindInvalidData: winding and degenerates are counted by
-  // facetray's own checks (docs/geometry.md), so assimp must pass them through untouched.
-  const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices;
-  const aiScene* scene = importer.ReadFile(path.string(), flags);
+  const aiScene* scene = importer.ReadFile(path.string(), kAssimpFlags);
   if (scene == nullptr) fail(path, std::string("cannot read mesh (assimp): ") + importer.GetErrorString());
+  return from_assimp(scene, path);
+}
 
+RawMesh read_with_assimp_bytes(const std::string& bytes, const std::filesystem::path& path) {
+  Assimp::Importer importer;
+  const std::string hint = lower_extension(path).empty() ? "" : lower_extension(path).substr(1);
+  const aiScene* scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(), kAssimpFlags, hint.c_str());
+  if (scene == nullptr) fail(path, std::string("cannot read mesh (assimp): ") + importer.GetErrorString());
+  return from_assimp(scene, path);
+}
+
+RawMesh from_assimp(const aiScene* scene, const std::filesystem::path& path) {
   RawMesh mesh;
   std::map<std::string, int> slots;
   auto slot_of = [&](unsigned material) {
@@ -115,11 +129,26 @@ RawMesh read_mesh(const std::filesystem::path& path) {
     std::ifstream probe(path, std::ios::binary);
     if (!probe) fail(path, "mesh file cannot be opened (permissions?)");
   }
+  // The GLB header's lengths are checked against the file before assimp or tinygltf allocate them.
+  if (lower_extension(path) == ".glb") detail::check_glb_file(path);
   // OBJ, the common case for large meshes, bypasses assimp: its importer peaks near 1 kB per triangle.
   RawMesh mesh = lower_extension(path) == ".obj"    ? detail::read_obj(path)
                  : detail::gltf_uses_draco(path) ? detail::read_gltf_tinygltf(path)
                                                  : read_with_assimp(path);
   validate(path, mesh);
+  return mesh;
+}
+
+RawMesh read_mesh_bytes(const std::string& bytes, const std::filesystem::path& name) {
+  if (bytes.empty()) fail(name, "empty mesh: the file is empty");
+  const std::string ext = lower_extension(name);
+  const bool glb = ext == ".glb";
+  if (glb) detail::check_glb(bytes, bytes.size(), name);
+  RawMesh mesh = ext == ".obj" ? detail::read_obj_bytes(bytes, name)
+                 : (glb || ext == ".gltf") && detail::gltf_uses_draco_bytes(bytes, glb)
+                     ? detail::read_gltf_tinygltf_bytes(bytes, glb, name)
+                     : read_with_assimp_bytes(bytes, name);
+  validate(name, mesh);
   return mesh;
 }
 

@@ -5,6 +5,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace facetray {
@@ -79,5 +80,7 @@ double unit_scale(const std::string& units, const std::string& where);
 // Reads a TOML model file, or wraps a bare mesh path (any extension other than .toml) in a default model.
 // Throws InputError with file, line and key on any bad input.
 ModelSpec load_model_spec(const std::filesystem::path& path);
+// A model TOML from its text; `path` labels the messages and is where relative mesh paths start.
+ModelSpec parse_model_text(std::string_view text, const std::filesystem::path& path);
 
 }  // namespace facetray

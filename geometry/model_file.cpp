@@ -231,14 +231,17 @@ void read_mass(const TomlTable& top, ModelSpec& spec) {
   spec.residual_dipole = t.vec3("residual_dipole");
 }
 
-toml::table parse_toml(const fs::path& path, const std::string& file) {
+std::string read_model_text(const fs::path& path, const std::string& file) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) throw InputError(located(file, 0, "model file not found"));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(located(file, 0, "cannot open model file"));
   std::stringstream buf;
   buf << in.rdbuf();
-  const std::string text = buf.str();
+  return buf.str();
+}
+
+toml::table parse_toml(std::string_view text, const std::string& file) {
   try {
     return toml::parse(std::string_view(text), std::string_view(file));
   } catch (const toml::parse_error& e) {
@@ -248,11 +251,13 @@ toml::table parse_toml(const fs::path& path, const std::string& file) {
   }
 }
 
-ModelSpec load_toml_model(const fs::path& path) {
+}  // namespace
+
+ModelSpec parse_model_text(std::string_view text, const fs::path& path) {
   ModelSpec spec;
   spec.file = path;
   const std::string file = path.string();
-  const toml::table root = parse_toml(path, file);
+  const toml::table root = parse_toml(text, file);
   const TomlTable top(root, file, "");
   top.reject_unknown(kTopKeys);
 
@@ -281,6 +286,10 @@ ModelSpec load_toml_model(const fs::path& path) {
       spec.warnings.push_back(file + ": material '" + m.name + "' is defined but no component uses it");
   return spec;
 }
+
+namespace {
+
+ModelSpec load_toml_model(const fs::path& path) { return parse_model_text(read_model_text(path, path.string()), path); }
 
 // Any path not ending in .toml is a mesh: one black absorber material, one component, metres, origin.
 ModelSpec bare_mesh_model(const fs::path& path) {

@@ -136,6 +136,10 @@ class ObjReader {
     in.rdbuf()->pubsetbuf(io.data(), static_cast<std::streamsize>(io.size()));
     in.open(path_, std::ios::binary);
     if (!in) fail(0, "mesh file cannot be opened");
+    return read(in);
+  }
+
+  RawMesh read(std::istream& in) {
     std::string line, more;
     int number = 0;
     bool free_form = false;  // inside a cstype ... end section (curves and surfaces carry no triangles)
@@ -320,5 +324,17 @@ class ObjReader {
 }  // namespace
 
 RawMesh read_obj(const std::filesystem::path& path) { return ObjReader(path).read(); }
+
+RawMesh read_obj_bytes(std::string_view bytes, const std::filesystem::path& name) {
+  // A read-only stream over the bytes, without copying them.
+  struct View : std::streambuf {
+    explicit View(std::string_view b) {
+      char* p = const_cast<char*>(b.data());
+      setg(p, p, p + b.size());
+    }
+  } view(bytes);
+  std::istream in(&view);
+  return ObjReader(name).read(in);
+}
 
 }  // namespace facetray::detail

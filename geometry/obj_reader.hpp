@@ -3,6 +3,7 @@
 // file, a heap object per face and unshared vertices (about 1 kB per triangle at its peak); this one keeps
 // 24 B per vertex and 16 B per triangle (docs/performance.md, "Memory").
 #include <filesystem>
+#include <string_view>
 
 #include "geometry/mesh.hpp"
 
@@ -15,5 +16,7 @@ namespace facetray::detail {
 // a warning. Only vertices that some face uses are kept (in file order). Throws InputError "file:line: ..."
 // for non-finite used vertices, unreadable numbers and out-of-range indices.
 RawMesh read_obj(const std::filesystem::path& path);
+// The same from the file's bytes; `name` labels the messages (and the folder where mtllib files are looked for).
+RawMesh read_obj_bytes(std::string_view bytes, const std::filesystem::path& name);
 
 }  // namespace facetray::detail

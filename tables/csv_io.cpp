@@ -134,8 +134,10 @@ void write_csv(const TableData& t, const std::filesystem::path& path) {
   text::write_atomically(path, [&](std::ostream& o) { format_csv(o, t); });
 }
 
-TableData read_csv(const std::filesystem::path& path) {
-  const auto lines = text::read_lines(path);
+TableData read_csv(const std::filesystem::path& path) { return read_csv_text(text::read_file(path), path); }
+
+TableData read_csv_text(std::string_view bytes, const std::filesystem::path& path) {
+  const auto lines = text::split_lines(bytes);
   auto fail = [&](size_t line_index, const std::string& msg) { fail_at(path, line_index, msg); };
   if (lines.empty()) throw InputError(located(path, 0, "empty file: not a facetray CSV table"));
   TableData t;

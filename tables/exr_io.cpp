@@ -179,11 +179,44 @@ const A& required_attribute(const Imf::Header& h, const std::string& name, const
   return *a;
 }
 
-TableData decode(const std::string& bytes, const std::string& file) {
+// Walks the header's attribute list (OpenEXR file layout: magic, version, then name\0 type\0 size value, ended
+// by an empty name) before OpenEXR does: OpenEXR allocates a declared size before reading it, so a few bytes that
+// claim a gigabyte would hang it. Also refuses what no facetray table is (multi-part, deep).
+void check_exr_header(const std::string& bytes, const std::string& file) {
   if (!has_exr_magic(bytes)) {
-    refuse_builder_file(file);
+    refuse_builder_bytes(bytes, file);
     throw InputError(file + ": not an OpenEXR file (bad magic number)");
   }
+  if (bytes.size() < 8) throw InputError(file + ": truncated OpenEXR header");
+  uint32_t version;
+  std::memcpy(&version, bytes.data() + 4, 4);
+  if (version & 0x1800u) throw InputError(file + ": a multi-part or deep OpenEXR file is not a facetray table");
+  size_t at = 8;
+  auto cstring = [&](const char* what) {
+    const size_t end = bytes.find('\0', at);
+    if (end == std::string::npos || end - at > 255)
+      throw InputError(file + ": corrupted OpenEXR header (" + what + " not terminated)");
+    std::string out = bytes.substr(at, end - at);
+    at = end + 1;
+    return out;
+  };
+  for (;;) {
+    const std::string name = cstring("attribute name");
+    if (name.empty()) return;
+    cstring("attribute type");
+    if (bytes.size() - at < 4) throw InputError(file + ": truncated OpenEXR header (attribute '" + name + "')");
+    int32_t size;
+    std::memcpy(&size, bytes.data() + at, 4);
+    at += 4;
+    if (size < 0 || static_cast<uint64_t>(size) > bytes.size() - at)
+      throw InputError(file + ": OpenEXR header attribute '" + name + "' declares " + std::to_string(size) +
+                       " bytes; the file has " + std::to_string(bytes.size() - at) + " left");
+    at += static_cast<size_t>(size);
+  }
+}
+
+TableData decode(const std::string& bytes, const std::string& file) {
+  check_exr_header(bytes, file);
   MemoryIStream stream(bytes, file);
   Imf::InputFile in(stream, 0);  // 0 threads: the runtime starts no hidden thread pools
   const Imf::Header& h = in.header();
@@ -308,9 +341,9 @@ void write_exr(const TableData& t, const fs::path& path) {
   });
 }
 
-TableData read_exr(const fs::path& path) {
-  const std::string file = path.string();
-  const std::string bytes = read_bytes(path);
+TableData read_exr(const fs::path& path) { return read_exr_bytes(read_bytes(path), path.string()); }
+
+TableData read_exr_bytes(const std::string& bytes, const std::string& file) {
   try {
     return decode(bytes, file);
   } catch (const InputError&) {
@@ -323,10 +356,7 @@ TableData read_exr(const fs::path& path) {
 std::vector<std::pair<std::string, std::string>> read_exr_attributes(const fs::path& path) {
   const std::string file = path.string();
   const std::string bytes = read_bytes(path);
-  if (!has_exr_magic(bytes)) {
-    refuse_builder_file(file);
-    throw InputError(file + ": not an OpenEXR file (bad magic number)");
-  }
+  check_exr_header(bytes, file);
   std::vector<std::pair<std::string, std::string>> out;
   try {
     MemoryIStream stream(bytes, file);

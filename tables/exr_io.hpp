@@ -22,6 +22,8 @@ void write_exr(const TableData& t, const std::filesystem::path& path);
 // wrong format_version, grid inconsistent with the data window, missing required or non-FLOAT channels).
 // Channels come back in EXR order (sorted by name).
 TableData read_exr(const std::filesystem::path& path);
+// The same from the file's bytes; `name` labels the messages.
+TableData read_exr_bytes(const std::string& bytes, const std::string& name);
 
 // True when the file starts with the OpenEXR magic number 76 2f 31 01 (no other check; false if unreadable).
 bool is_exr_file(const std::filesystem::path& path);

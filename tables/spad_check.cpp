@@ -1,6 +1,7 @@
 // SPAD checker: GMAT's SPADFileReader rules re-implemented independently of parse_spad, collecting every violation.
 #include "tables/spad_check.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <set>
@@ -27,15 +28,12 @@ struct Entry {
 
 class Checker {
  public:
-  explicit Checker(const std::filesystem::path& path) : path_(path) {}
+  Checker(const std::filesystem::path& path, std::string_view bytes) : path_(path) {
+    lines_ = text::split_lines(bytes, &unterminated_);
+  }
 
   std::vector<std::string> run() {
-    bool unterminated = false;
-    try {
-      lines_ = text::read_lines(path_, &unterminated);
-    } catch (const InputError& e) {
-      return {e.what()};
-    }
+    const bool unterminated = unterminated_;
     size_t k = 0;
     auto skip_blank = [&] {
       while (k < lines_.size() && trim(lines_[k]).empty()) ++k;
@@ -67,6 +65,7 @@ class Checker {
              "missing the column title line starting with 'Azimuth'");
       return done();
     }
+    titles(k);
     ++k;
     if (!skip_blank()) {
       report(last(), "missing the units line (file ends)");
@@ -253,6 +252,20 @@ class Checker {
                      " but the grid needs (360/daz + 1)(180/del + 1) = " + std::to_string(expected()));
   }
 
+  // Forces first, then any torques: a reader maps torque columns by their offset from Force(X).
+  void titles(size_t k) {
+    const auto tok = text::split_ws(trim(lines_[k]));
+    auto col = [&](std::string_view name) -> long {
+      const auto it = std::find(tok.begin(), tok.end(), name);
+      return it == tok.end() ? -1 : static_cast<long>(it - tok.begin());
+    };
+    const long fz = std::max({col("Force(X)"), col("Force(Y)"), col("Force(Z)")});
+    for (const char* t : {"Torque(X)", "Torque(Y)", "Torque(Z)"})
+      if (col(t) >= 0 && col(t) < fz)
+        report(static_cast<int>(k) + 1, std::string("column title ") + t + " comes before the Force columns; "
+               "the torques must follow Force(X) Force(Y) Force(Z)");
+  }
+
   void units(size_t k) {
     const auto tok = text::split_ws(trim(lines_[k]));
     const int ln = static_cast<int>(k) + 1;
@@ -317,10 +330,23 @@ class Checker {
   std::optional<double> steps_[2];
   std::optional<long long> declared_;
   size_t columns_ = 0;
+  bool unterminated_ = false;
 };
 
 }  // namespace
 
-std::vector<std::string> check_spad(const std::filesystem::path& path) { return Checker(path).run(); }
+std::vector<std::string> check_spad(const std::filesystem::path& path) {
+  std::string bytes;
+  try {
+    bytes = text::read_file(path);
+  } catch (const InputError& e) {
+    return {e.what()};
+  }
+  return Checker(path, bytes).run();
+}
+
+std::vector<std::string> check_spad_text(std::string_view bytes, const std::filesystem::path& name) {
+  return Checker(name, bytes).run();
+}
 
 }  // namespace facetray

@@ -3,6 +3,7 @@
 // parse_spad: it reports every violation instead of stopping at the first.
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace facetray {
@@ -10,5 +11,7 @@ namespace facetray {
 // Every violation as "file:line: message" (line omitted for whole-file problems), in file order; empty = passes.
 // Never throws for file content; an unreadable file is one violation.
 std::vector<std::string> check_spad(const std::filesystem::path& path);
+// The same from the file's bytes; `name` only labels the messages.
+std::vector<std::string> check_spad_text(std::string_view bytes, const std::filesystem::path& name);
 
 }  // namespace facetray

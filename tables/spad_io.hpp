@@ -6,6 +6,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "tables/table_data.hpp"
@@ -30,6 +31,8 @@ struct SpadRecords {
 // bad Motion block, missing END / Record count, record-count mismatch, rows missing or out of order, non-numeric
 // or non-finite fields, unsupported units, truncated file). Stricter than GMAT: rows must be exactly in grid order.
 SpadRecords parse_spad(const std::filesystem::path& path);
+// The same from the file's bytes; `name` only labels the messages.
+SpadRecords parse_spad_text(std::string_view bytes, const std::filesystem::path& name);
 
 // sign = +1: the record at u holds the area vector along the force (GMAT; the JWST file). sign = -1: the opposite
 // (STK-style files such as SphericalModel.spo). Anything else is an InputError.

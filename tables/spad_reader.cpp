@@ -73,7 +73,8 @@ struct Motion {
 
 class Parser {
  public:
-  explicit Parser(const std::filesystem::path& path) : path_(path), lines_(text::read_lines(path, &unterminated_)) {}
+  Parser(const std::filesystem::path& path, std::string_view bytes)
+      : path_(path), lines_(text::split_lines(bytes, &unterminated_)) {}
 
   SpadRecords run() {
     if (!next()) fail(0, "empty file: not a SPAD file");
@@ -211,7 +212,13 @@ class Parser {
     const int fx = col("Force(X)");
     if (fx >= 0) {
       const int tx = col("Torque(X)"), ty = col("Torque(Y)"), tz = col("Torque(Z)");
-      if (tx >= 0 && ty >= 0 && tz >= 0) torque_cols_ = {tx - fx + 2, ty - fx + 2, tz - fx + 2};
+      if (tx >= 0 && ty >= 0 && tz >= 0) {
+        // Force(X..Z) fill the three columns after azimuth and elevation; a torque title among or before them
+        // would point its column at the angles or the forces (GMAT's layout: forces, then torques).
+        if (std::min({tx, ty, tz}) < fx + 3)
+          fail(line_no(), "column titles: Torque(X), Torque(Y), Torque(Z) must come after Force(X) Force(Y) Force(Z)");
+        torque_cols_ = {tx - fx + 2, ty - fx + 2, tz - fx + 2};
+      }
     }
     ++k_;
     if (!next()) fail(last_line(), "file ends before the units line (truncated?)");
@@ -299,6 +306,10 @@ class Parser {
 
 }  // namespace
 
-SpadRecords parse_spad(const std::filesystem::path& path) { return Parser(path).run(); }
+SpadRecords parse_spad(const std::filesystem::path& path) { return Parser(path, text::read_file(path)).run(); }
+
+SpadRecords parse_spad_text(std::string_view bytes, const std::filesystem::path& name) {
+  return Parser(name, bytes).run();
+}
 
 }  // namespace facetray

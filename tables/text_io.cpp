@@ -94,22 +94,34 @@ std::string format(const char* fmt, ...) {
   return out;
 }
 
-std::vector<std::string> read_lines(const std::filesystem::path& path, bool* unterminated) {
+std::vector<std::string> split_lines(std::string_view bytes, bool* unterminated) {
+  std::vector<std::string> lines;
+  size_t at = 0;
+  while (at < bytes.size()) {
+    const size_t nl = bytes.find('\n', at);
+    const size_t end = nl == std::string_view::npos ? bytes.size() : nl;
+    std::string_view line = bytes.substr(at, end - at);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    lines.emplace_back(line);
+    at = end + 1;
+  }
+  if (unterminated) *unterminated = !bytes.empty() && bytes.back() != '\n';
+  return lines;
+}
+
+std::string read_file(const std::filesystem::path& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw InputError(located(path, 0, "is a directory, not a file"));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(located(path, 0, "cannot open file for reading"));
-  std::vector<std::string> lines;
-  std::string line;
-  bool open_line = false;
-  while (std::getline(in, line)) {
-    open_line = in.eof();  // getline hit end of file before a '\n'
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    lines.push_back(std::move(line));
-  }
+  std::ostringstream s;
+  s << in.rdbuf();
   if (in.bad()) throw InputError(located(path, 0, "read error"));
-  if (unterminated) *unterminated = open_line;
-  return lines;
+  return std::move(s).str();
+}
+
+std::vector<std::string> read_lines(const std::filesystem::path& path, bool* unterminated) {
+  return split_lines(read_file(path), unterminated);
 }
 
 void write_atomically(const std::filesystem::path& path, const std::function<void(std::ostream&)>& body,

@@ -29,6 +29,12 @@ std::string shortest(float v);
 // printf-style formatting into a std::string.
 std::string format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
 
+// The lines of text, trailing '\r' removed; *unterminated (if given) is set when the last line has no '\n'.
+std::vector<std::string> split_lines(std::string_view bytes, bool* unterminated = nullptr);
+
+// The whole file; InputError naming the file when it cannot be read (or is a folder).
+std::string read_file(const std::filesystem::path& path);
+
 // Every line of a text file, trailing '\r' removed. InputError naming the file when it cannot be read.
 // *unterminated (if given) is set when the last line has no end-of-line: the usual sign of a truncated file.
 std::vector<std::string> read_lines(const std::filesystem::path& path, bool* unterminated = nullptr);

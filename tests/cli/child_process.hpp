@@ -3,6 +3,7 @@
 // chosen moment (signals, kill -9) and then read its exit status and stderr.
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -21,15 +22,15 @@ struct Child {
   std::filesystem::path err;  // stderr goes here
 };
 
-// Starts argv[0] with argv, stdout discarded and stderr captured in `err`.
-inline Child start_child(std::vector<std::string> argv, const std::filesystem::path& err) {
+// Starts argv[0] with argv, stderr captured in `err` and stdout discarded (or, with merge_stdout, captured too).
+inline Child start_child(std::vector<std::string> argv, const std::filesystem::path& err, bool merge_stdout = false) {
   Child c;
   c.err = err;
   c.pid = ::fork();
   if (c.pid == 0) {
     ::setpgid(0, 0);
     const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int o = ::open("/dev/null", O_WRONLY);
+    const int o = merge_stdout ? e : ::open("/dev/null", O_WRONLY);
     ::dup2(e, 2);
     ::dup2(o, 1);
     std::vector<char*> p;
@@ -46,12 +47,15 @@ struct Finished {
   int status = -1;  // exit status, or -1
   int signal = 0;   // killing signal, or 0
   std::string err;
+  long max_rss_kb = 0;  // the child's peak resident set (getrusage)
 };
 
 inline Finished wait_for(const Child& c) {
   Finished f;
   int raw = 0;
-  if (::waitpid(c.pid, &raw, 0) == c.pid) {
+  rusage ru{};
+  if (::wait4(c.pid, &raw, 0, &ru) == c.pid) {
+    f.max_rss_kb = ru.ru_maxrss;
     if (WIFEXITED(raw)) f.status = WEXITSTATUS(raw);
     if (WIFSIGNALED(raw)) f.signal = WTERMSIG(raw);
   }

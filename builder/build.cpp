@@ -18,7 +18,10 @@
 #include <sstream>
 #include <thread>
 
+#include <unistd.h>
+
 #include "builder/build_plan.hpp"
+#include "builder/output_lock.hpp"
 #include "builder/shard_file.hpp"
 #include "facetray/version.hpp"
 #include "tables/exr_io.hpp"
@@ -72,6 +75,19 @@ BuildPlan plan_build(const Geometry& geometry, const SolverSettings& settings, c
                               scope};
   p.checkpoint = checkpoint_path(cfg.output);
 
+  // The values, their done flags and a checkpoint's serialised copy live in memory together: refuse a grid whose
+  // tables could never fit, before allocating (a clear error, not std::bad_alloc).
+  const double need = double(U) * (2.0 * (4.0 * double(p.width()) + 1.0));
+  const double have = double(::sysconf(_SC_PHYS_PAGES)) * double(::sysconf(_SC_PAGESIZE));
+  if (have > 0.0 && need > have) {
+    std::ostringstream m;
+    m.precision(3);
+    m << "build: the grid (az step " << cfg.grid.az_step_deg << " deg, el step " << cfg.grid.el_step_deg << " deg) has "
+      << U << " unique directions x " << p.width() << " channels: " << need / 1e9
+      << " GB for the values and a checkpoint, more than this machine's " << have / 1e9
+      << " GB of memory; choose a coarser --step";
+    throw InputError(m.str());
+  }
   p.values.assign(U * p.width(), 0.0f);
   p.done.reset(new std::atomic<uint8_t>[U]);
   p.done_at_start.assign(U, 0);
@@ -107,6 +123,9 @@ BuildPlan plan_build(const Geometry& geometry, const SolverSettings& settings, c
 void write_build_output(const BuildPlan& p, const Geometry& geometry, const SolverSettings& settings,
                         const BuildConfig& cfg, size_t solved) {
   auto metadata = table_metadata(geometry.spec, settings, p.hash);
+  // The finished work is on disk before the output is attempted: if that write fails (a full disk, a lost
+  // mount), --resume only has to write the file.
+  if (solved > 0) write_checkpoint(p.checkpoint, p.header, p.done.get(), p.values.data());
   try {
     if (cfg.shard.active()) {
       Shard s;
@@ -124,12 +143,11 @@ void write_build_output(const BuildPlan& p, const Geometry& geometry, const Solv
       write_exr(table_from_unique(p.nodes, p.channels, p.values, std::move(metadata), geometry.spec.reference_point),
                 cfg.output);
     }
-  } catch (...) {
-    try {  // the work is kept: a --resume only has to write the file
-      if (solved > 0) write_checkpoint(p.checkpoint, p.header, p.done.get(), p.values.data());
-    } catch (const std::exception&) {
-    }
-    throw;
+  } catch (const InputError& e) {
+    throw InputError(std::string(e.what()) + (solved > 0 || fs::exists(p.checkpoint)
+                                                  ? "; the finished work is kept in " + p.checkpoint.string() +
+                                                        ": --resume writes the file without solving again"
+                                                  : std::string()));
   }
   std::error_code ec;
   fs::remove(p.checkpoint, ec);
@@ -207,6 +225,7 @@ BuildOutcome build_table(const Geometry& geometry, SolverSettings settings, cons
   const double cpu0 = process_cpu_seconds();
   settings.parallel = false;  // parallel over directions; nesting would only oversubscribe
   check_build_config(cfg);
+  const OutputLock lock(cfg.output);
 
   // --threads caps everything from here on, the Embree scene build in the Solver included.
   std::optional<tbb::global_control> cap;

@@ -17,6 +17,7 @@
 
 #include "builder/binary_file.hpp"
 #include "builder/build_plan.hpp"
+#include "builder/output_lock.hpp"
 #include "builder/partition.hpp"
 #include "tables/input_error.hpp"
 
@@ -314,6 +315,7 @@ BuildOutcome build_table_mpi(const MpiSession& mpi, const std::function<RankSetu
   RankSetup rs;
   std::optional<Solver> solver;
   std::optional<BuildPlan> plan;
+  std::optional<OutputLock> lock;
   std::string error, hash;
   try {
     if (cfg.shard.active()) throw InputError("build: --shard and mpirun are two ways to divide a build: use one");
@@ -322,6 +324,7 @@ BuildOutcome build_table_mpi(const MpiSession& mpi, const std::function<RankSetu
     rs.settings.parallel = false;
     solver.emplace(*rs.geometry, rs.settings);
     if (rank == 0) {
+      lock.emplace(cfg.output);
       plan.emplace(plan_build(*rs.geometry, rs.settings, *solver, cfg));
       hash = plan->hash;
     } else {

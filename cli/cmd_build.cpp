@@ -1,6 +1,6 @@
 // `facetray build MODEL --step DEG --out FILE.exr [--shard K/N] [--threads N] [--resume] [--basis]`: the attitude
 // table (docs/building-tables.md), one shard of it, or under mpirun one table over every rank (docs/cluster.md).
-// Ctrl-C / SIGTERM stop cleanly with a checkpoint and exit status 130.
+// Ctrl-C / SIGTERM stop cleanly with a checkpoint and exit status 130 / 143.
 #include <atomic>
 #include <csignal>
 #include <iostream>
@@ -33,10 +33,14 @@ struct BuildOptions {
   double checkpoint_interval = 5.0;
 };
 
-// Set by the signal handler; a lock-free atomic store is async-signal-safe.
+// Set by the signal handler; lock-free atomic stores are async-signal-safe.
 std::atomic<bool> g_stop{false};
-static_assert(std::atomic<bool>::is_always_lock_free);
-extern "C" void on_stop_signal(int) { g_stop.store(true, std::memory_order_relaxed); }
+std::atomic<int> g_signal{0};  // the signal that asked for the stop: the exit status is 128 + it
+static_assert(std::atomic<bool>::is_always_lock_free && std::atomic<int>::is_always_lock_free);
+extern "C" void on_stop_signal(int sig) {
+  g_signal.store(sig, std::memory_order_relaxed);
+  g_stop.store(true, std::memory_order_relaxed);
+}
 
 // SIGINT / SIGTERM request a clean stop during the build; SA_RESETHAND: a second Ctrl-C kills at once (the last
 // periodic checkpoint still resumes).
@@ -44,6 +48,7 @@ class StopSignals {
  public:
   StopSignals() {
     g_stop.store(false);
+    g_signal.store(0);
     struct sigaction sa {};
     sa.sa_handler = on_stop_signal;
     sigemptyset(&sa.sa_mask);
@@ -110,7 +115,9 @@ void finish(const BuildOptions& o, const Grid& grid, const ShardSpec& shard, con
   if (!r.complete) {
     std::cerr << "build: interrupted: " << r.done << "/" << r.total << " directions saved in "
               << r.checkpoint.string() << "\nbuild: to continue, run: " << resume_command(o) << "\n";
-    throw CLI::RuntimeError(130);  // main() returns 130 quietly, after every destructor has run
+    // 128 + the signal (130 for Ctrl-C, 143 for SIGTERM), returned quietly by main() after every destructor ran.
+    const int sig = g_signal.load();
+    throw CLI::RuntimeError(128 + (sig > 0 ? sig : SIGINT));
   }
   if (r.tolerance_not_met > 0)
     std::cerr << "facetray: warning: " << r.tolerance_not_met << " of the " << r.solved

@@ -1,4 +1,5 @@
 // facetray command-line entry point: dispatches to the self-registered subcommands (docs/cli.md).
+#include <csignal>
 #include <iostream>
 
 #include "cli/command.hpp"
@@ -19,6 +20,9 @@ Command::Command(std::string name, std::string description, std::function<void(C
 }  // namespace facetray::cli
 
 int main(int argc, char** argv) {
+  // A write past `ulimit -f` then fails with EFBIG and takes the clean error path (no partial file), instead of
+  // the default SIGXFSZ killing the process mid-write.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"facetray: ray-traced SRP and drag facet solver and table builder"};
   app.set_version_flag("--version", std::string("facetray ") + FACETRAY_VERSION);
   app.require_subcommand(1);

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 #include <nlohmann/json.hpp>
+#include <memory>
 #include <set>
 
 #include "geometry/geometry.hpp"
@@ -275,6 +276,17 @@ TEST(TableBuilder, ResumeRefusesAChangedModelGridOrSettings) {
   EXPECT_NE(e.find("solver settings differ"), std::string::npos) << e;
   e = resume_error(g, s, grid_of(30, 15), out);
   EXPECT_NE(e.find("different grid"), std::string::npos) << e;
+
+  // Written by another facetray version (the same checkpoint, re-signed with another version string).
+  {
+    Checkpoint cp = read_checkpoint(ckpt);
+    cp.header.facetray_version = "0.0.1-other";
+    std::unique_ptr<std::atomic<uint8_t>[]> done(new std::atomic<uint8_t>[cp.done.size()]);
+    for (size_t u = 0; u < cp.done.size(); ++u) done[u] = cp.done[u];
+    write_checkpoint(ckpt, cp.header, done.get(), cp.values.data());
+    e = resume_error(g, s, grid, out);
+    EXPECT_NE(e.find("written by facetray 0.0.1-other"), std::string::npos) << e;
+  }
 
   // A corrupted checkpoint is refused, not half-trusted.
   std::string bytes = read_bytes(ckpt);

@@ -82,7 +82,7 @@ class BuildCli : public ::testing::Test {
     if (sig == SIGKILL) {
       EXPECT_EQ(f.signal, SIGKILL);
     } else {
-      EXPECT_EQ(f.status, 130) << f.err;
+      EXPECT_EQ(f.status, 128 + sig) << f.err;  // 130 for SIGINT, 143 for SIGTERM
       EXPECT_TRUE(contains(f.err, "interrupted")) << f.err;
       EXPECT_TRUE(contains(f.err, "--resume")) << f.err;
       EXPECT_TRUE(contains(f.err, ckpt.string())) << f.err;

@@ -33,6 +33,11 @@ endif()
 add_test(NAME python_facetray
   COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(python_facetray PROPERTIES
-  ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FACETRAY_EXE=$<TARGET_FILE:facetray>;FACETRAY_TEST_DATA=${PROJECT_SOURCE_DIR}/tests/data"
-  TIMEOUT 600 LABELS python)
+set(FACETRAY_PYTEST_ENV "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FACETRAY_EXE=$<TARGET_FILE:facetray>;FACETRAY_TEST_DATA=${PROJECT_SOURCE_DIR}/tests/data")
+if(FACETRAY_SANITIZE)
+  # The instrumented module runs in an uninstrumented interpreter: the ASan runtime is preloaded, and the
+  # interpreter's own never-freed start-up allocations are not leak reports.
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE asan OUTPUT_STRIP_TRAILING_WHITESPACE)
+  list(APPEND FACETRAY_PYTEST_ENV "LD_PRELOAD=${asan}" "ASAN_OPTIONS=detect_leaks=0")
+endif()
+set_tests_properties(python_facetray PROPERTIES ENVIRONMENT "${FACETRAY_PYTEST_ENV}" TIMEOUT 600 LABELS python)

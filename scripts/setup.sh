@@ -29,6 +29,11 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
 
+# scripts/sanitize.sh and scripts/fuzz.sh need the packages only; they configure their own build folders.
+if [ -n "${FACETRAY_SETUP_PACKAGES_ONLY:-}" ]; then
+  return 0 2>/dev/null || exit 0
+fi
+
 # Debian's numpy and pybind11 serve /usr/bin/python3, not a pyenv python3 that may come first on PATH.
 py_args=()
 [ -x /usr/bin/python3 ] && py_args=(-DPython3_EXECUTABLE=/usr/bin/python3)

@@ -19,6 +19,7 @@ add_test(NAME install_find_package_consumer
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer
     -DCMAKE_GENERATOR=${CMAKE_GENERATOR}
     -DCONFIG=$<CONFIG>
+    -DCONSUMER_FLAGS=$<$<BOOL:${FACETRAY_SANITIZE}>:-fsanitize=address,undefined>
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_install_test.cmake)
 set_tests_properties(install_find_package_consumer PROPERTIES TIMEOUT 600 LABELS install)
 

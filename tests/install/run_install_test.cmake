@@ -24,7 +24,10 @@ if(NOT EXISTS ${prefix}/include/facetray/tables/table.hpp OR NOT EXISTS ${prefix
   message(FATAL_ERROR "headers not installed under ${prefix}/include/facetray")
 endif()
 run(${CMAKE_COMMAND} -S ${CONSUMER_SOURCE_DIR} -B ${WORK_DIR}/build -G ${CMAKE_GENERATOR}
-    -DCMAKE_BUILD_TYPE=${CONFIG} -DCMAKE_PREFIX_PATH=${prefix})
+    -DCMAKE_BUILD_TYPE=${CONFIG} -DCMAKE_PREFIX_PATH=${prefix}
+    # An instrumented facetray (scripts/sanitize.sh) links only into an instrumented consumer.
+    "-DCMAKE_CXX_FLAGS=${CONSUMER_FLAGS}" "-DCMAKE_C_FLAGS=${CONSUMER_FLAGS}"
+    "-DCMAKE_EXE_LINKER_FLAGS=${CONSUMER_FLAGS}")
 run(${CMAKE_COMMAND} --build ${WORK_DIR}/build --config ${CONFIG})
 find_program(consumer NAMES facetray_consumer PATHS ${WORK_DIR}/build ${WORK_DIR}/build/${CONFIG} NO_DEFAULT_PATH)
 if(NOT consumer)

@@ -103,6 +103,13 @@ void check(const std::string& what, const std::vector<double>& e, double mean_bo
   std::cout << "  " << what << ": mean " << mean(e) << ", worst " << worst(e) << "\n";
 }
 
+// 16 directions; 4 under the sanitizers (scripts/sanitize.sh), where the same checks run ~10x slower.
+#ifdef FACETRAY_SANITIZED
+constexpr int kDirections = 4;
+#else
+constexpr int kDirections = 16;
+#endif
+
 void agree(const std::string& mesh, SolverMethod method) {
   for (const std::string& law : kDrag) {
     const Geometry g = load_geometry(mesh == "sample" ? sample_model(law) : write_model(mesh, law));
@@ -117,7 +124,7 @@ void agree(const std::string& mesh, SolverMethod method) {
     for (const auto& v : g.vertices) R = std::max(R, (v - g.spec.reference_point).norm());
     Errors e;
     double own = 0;  // the reference's own error, largest over directions and vectors (two seeds, flat plate)
-    for (const Vector3d& d : fibonacci(16)) {
+    for (const Vector3d& d : fibonacci(kDirections)) {
       const DirectionResult r = solver.solve(d);
       first_hit += r.method == SolverMethod::first_hit;
       const ref::FirstHitResult a = array.trace(d, pixel, stream(law), true, 1);
@@ -140,7 +147,8 @@ void agree(const std::string& mesh, SolverMethod method) {
       EXPECT_LE(r.lit_area, a.silhouette * (1 + 5e-3)) << mesh << " " << d.transpose();
     }
     std::cout << mesh << ", drag " << law << ", method " << to_string(method) << " (first-hit in " << first_hit
-              << " of 16 directions; reference R/1024 jittered"
+              << " of " << kDirections << " directions"
+              << (kDirections < 16 ? " (reduced for the sanitizer build)" : "") << "; reference R/1024 jittered"
               << (law == "flat_plate" ? ", own error <= " + std::to_string(own) : std::string()) << "):\n";
     if (law == "flat_plate") {
       check(mesh + " lit area", e.lit);

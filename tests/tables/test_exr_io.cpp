@@ -272,7 +272,13 @@ TEST_F(ExrIo, WrongFormatVersionIsNamed) {
 }
 
 TEST_F(ExrIo, PlainExrWithoutFormatVersionIsNotATable) {
-  rewrite(good, dir / "plain.exr", [](Imf::Header& h) { h.erase("facetray:format_version"); });
+  // A copy without the attribute: OpenEXR 3.1's Header::erase leaks the erased attribute (LeakSanitizer).
+  rewrite(good, dir / "plain.exr", [](Imf::Header& h) {
+    Imf::Header fresh(h.displayWindow(), h.dataWindow());
+    for (auto it = h.begin(); it != h.end(); ++it)
+      if (std::string(it.name()) != "facetray:format_version") fresh.insert(it.name(), it.attribute());
+    h = fresh;
+  });
   EXPECT_NE(read_error(dir / "plain.exr").find("not a facetray table"), std::string::npos);
 }
 

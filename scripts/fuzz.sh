@@ -37,6 +37,8 @@ cmake --build "$build" --target facetray_fuzz -j"$(nproc)" >"$build/fuzz-build.l
 export ASAN_SYMBOLIZER_PATH=/usr/lib/llvm-16/bin/llvm-symbolizer
 export ASAN_OPTIONS="detect_leaks=1:allocator_may_return_null=0:${ASAN_OPTIONS:-}"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:${UBSAN_OPTIONS:-}"
+# Leaks inside third-party libraries that are triaged in docs/reliability.md (assimp#5946) are not findings.
+export LSAN_OPTIONS="suppressions=$root/scripts/lsan.supp:print_suppressions=0:${LSAN_OPTIONS:-}"
 
 printf '%-12s %12s %10s %8s %9s\n' target executions exec/s corpus findings
 status=0

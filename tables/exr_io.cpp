@@ -18,6 +18,7 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <set>
 #include <sstream>
 
 
@@ -200,10 +201,13 @@ void check_exr_header(const std::string& bytes, const std::string& file) {
     at = end + 1;
     return out;
   };
+  std::set<std::string> seen;
+  int32_t window[4] = {0, 0, -1, -1};  // dataWindow: x min, y min, x max, y max
+  size_t channels = 0;
   for (;;) {
     const std::string name = cstring("attribute name");
-    if (name.empty()) return;
-    cstring("attribute type");
+    if (name.empty()) break;
+    const std::string type = cstring("attribute type");
     if (bytes.size() - at < 4) throw InputError(file + ": truncated OpenEXR header (attribute '" + name + "')");
     int32_t size;
     std::memcpy(&size, bytes.data() + at, 4);
@@ -211,8 +215,30 @@ void check_exr_header(const std::string& bytes, const std::string& file) {
     if (size < 0 || static_cast<uint64_t>(size) > bytes.size() - at)
       throw InputError(file + ": OpenEXR header attribute '" + name + "' declares " + std::to_string(size) +
                        " bytes; the file has " + std::to_string(bytes.size() - at) + " left");
+    if (name == "dataWindow" && type == "box2i" && size == 16) std::memcpy(window, bytes.data() + at, 16);
+    if (name == "channels" && type == "chlist")  // name\0, then 16 bytes per channel, then a closing \0
+      for (size_t c = at; c < at + static_cast<size_t>(size) && bytes[c] != '\0'; ++channels) {
+        const size_t end = bytes.find('\0', c);
+        if (end == std::string::npos || end + 17 > at + static_cast<size_t>(size)) break;
+        c = end + 17;
+      }
+    seen.insert(name);
     at += static_cast<size_t>(size);
   }
+  // The attributes OpenEXR requires of every file: without them it falls back to defaults that can make it read
+  // for seconds.
+  for (const char* required : {"channels", "compression", "dataWindow", "displayWindow", "lineOrder",
+                               "pixelAspectRatio", "screenWindowCenter", "screenWindowWidth"})
+    if (!seen.count(required)) throw InputError(file + ": OpenEXR header has no '" + required + "' attribute");
+  // The data window against the file: its line offset table (8 bytes per block of at most 16 lines) must fit in
+  // what is left, and its pixels in what Deflate could have compressed into the whole file.
+  const int64_t w = int64_t(window[2]) - window[0] + 1, h = int64_t(window[3]) - window[1] + 1;
+  const double pixels = double(w) * double(h) * double(std::max<size_t>(channels, 1)) * 4.0;
+  if (w <= 0 || h <= 0 || static_cast<uint64_t>(8 * ((h + 15) / 16)) > bytes.size() - at ||
+      pixels > 2048.0 * double(bytes.size()) + 1e6)
+    throw InputError(file + ": OpenEXR data window (" + std::to_string(window[0]) + "," + std::to_string(window[1]) +
+                     ")-(" + std::to_string(window[2]) + "," + std::to_string(window[3]) + ") does not fit a " +
+                     std::to_string(bytes.size()) + "-byte file (corrupted)");
 }
 
 TableData decode(const std::string& bytes, const std::string& file) {

@@ -58,6 +58,8 @@ TEST(Reproducers, EachEndsInAClearInputError) {
       {"glb-json-chunk-over-1GiB.glb", {"inspect", "FILE", "--no-rays"}, "GLB header declares"},
       {"exr-huge-string-attribute.exr", {"info", "FILE"}, "declares 1600610674 bytes"},
       {"exr-huge-string-attribute.exr", {"query", "FILE", "--dir", "1,0,0"}, "declares 1600610674 bytes"},
+      // Found by tests/fuzz (mesh target): assimp leaks inside its STL reader (assimp#5946); still a clean refusal.
+      {"assimp-stl-ascii-leak.stl", {"inspect", "FILE", "--no-rays"}, "STL: Invalid number of vertices"},
   };
   for (const Case& c : cases) expect_clean_refusal(c, kData / c.file);
   EXPECT_FALSE(fs::exists("/tmp/facetray-repro.exr"));

@@ -56,9 +56,10 @@ void check_build_config(const BuildConfig& cfg) {
     throw InputError("build: shard " + cfg.shard.text() + ": expected K/N with 0 <= K < N");
   if (cfg.output.empty()) throw InputError("build: no output file given");
   const fs::path folder = cfg.output.has_parent_path() ? cfg.output.parent_path() : fs::path(".");
-  if (!fs::is_directory(folder))
+  std::error_code ec;  // paths the OS refuses (too long, say) are bad input, not a filesystem_error
+  if (!fs::is_directory(folder, ec))
     throw InputError(cfg.output.string() + ": output folder " + folder.string() + " does not exist");
-  if (fs::is_directory(cfg.output)) throw InputError(cfg.output.string() + ": is a folder, expected a file name");
+  if (fs::is_directory(cfg.output, ec)) throw InputError(cfg.output.string() + ": is a folder, expected a file name");
 }
 
 BuildPlan plan_build(const Geometry& geometry, const SolverSettings& settings, const Solver& solver,
@@ -91,7 +92,8 @@ BuildPlan plan_build(const Geometry& geometry, const SolverSettings& settings, c
   p.values.assign(U * p.width(), 0.0f);
   p.done.reset(new std::atomic<uint8_t>[U]);
   p.done_at_start.assign(U, 0);
-  if (fs::exists(p.checkpoint)) {
+  std::error_code ec;
+  if (fs::exists(p.checkpoint, ec)) {
     if (!cfg.resume)
       throw InputError(p.checkpoint.string() + ": a checkpoint of an interrupted build of this " +
                        (cfg.shard.active() ? "shard" : "table") +
@@ -144,7 +146,8 @@ void write_build_output(const BuildPlan& p, const Geometry& geometry, const Solv
                 cfg.output);
     }
   } catch (const InputError& e) {
-    throw InputError(std::string(e.what()) + (solved > 0 || fs::exists(p.checkpoint)
+    std::error_code gone;
+    throw InputError(std::string(e.what()) + (solved > 0 || fs::exists(p.checkpoint, gone)
                                                   ? "; the finished work is kept in " + p.checkpoint.string() +
                                                         ": --resume writes the file without solving again"
                                                   : std::string()));

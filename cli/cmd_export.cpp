@@ -33,7 +33,8 @@ TableData load_table(const ExportOptions& o) {
     return read_spad(o.table, spad_kind_from_string(o.spad_kind, "--spad-kind"),
                      spad_sign_from_string(o.spad_sign, "--spad-sign"));
   if (ext == ".exr" || is_exr_file(o.table)) return read_exr(o.table);
-  if (!std::filesystem::exists(o.table)) throw InputError(o.table + ": no such file");
+  std::error_code ec;
+  if (!std::filesystem::exists(o.table, ec)) throw InputError(o.table + ": no such file");
   throw InputError(o.table + ": unknown table format; expected an .exr, .csv or .spo file");
 }
 

@@ -297,11 +297,12 @@ class ObjReader {
   void warn_missing_mtllib(int line, const std::string& rest) {
     if (rest.empty()) return;
     const auto folder = path_.parent_path();
-    if (std::filesystem::exists(folder / rest)) return;  // one name that contains spaces
+    std::error_code ec;  // a name the OS refuses (too long, say) is just as missing: never a filesystem_error
+    if (std::filesystem::exists(folder / rest, ec)) return;  // one name that contains spaces
     std::istringstream names(rest);
     std::string name;
     while (names >> name)
-      if (!std::filesystem::exists(folder / name))
+      if (!std::filesystem::exists(folder / name, ec))
         mesh_.warnings.push_back(located(path_.string(), line,
                                          "material library '" + name +
                                              "' not found; usemtl names are kept for material_map"));

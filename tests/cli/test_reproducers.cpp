@@ -60,6 +60,9 @@ TEST(Reproducers, EachEndsInAClearInputError) {
       {"exr-huge-string-attribute.exr", {"query", "FILE", "--dir", "1,0,0"}, "declares 1600610674 bytes"},
       // Found by tests/fuzz (mesh target): assimp leaks inside its STL reader (assimp#5946); still a clean refusal.
       {"assimp-stl-ascii-leak.stl", {"inspect", "FILE", "--no-rays"}, "STL: Invalid number of vertices"},
+      // Found by tests/fuzz (obj target): an mtllib name too long for the OS made the missing-library check throw
+      // std::filesystem_error (exit 1) instead of warning.
+      {"obj-mtllib-name-too-long.obj", {"inspect", "FILE", "--no-rays"}, "empty mesh: no triangles"},
   };
   for (const Case& c : cases) expect_clean_refusal(c, kData / c.file);
   EXPECT_FALSE(fs::exists("/tmp/facetray-repro.exr"));

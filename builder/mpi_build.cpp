@@ -231,9 +231,11 @@ void run_worker(const MpiSession& mpi, const Solver& solver, const GridNodes& no
     direction_values(r, basis, p.f.values.data() + static_cast<size_t>(at) * C);
     if (!r.tolerance_met) ++p.f.untolerated;
     if (--p.left == 0) {
+      const uint64_t first = tile_of[u];
+      for (uint64_t v : p.f.tile) tile_of.erase(v);
       std::lock_guard<std::mutex> lo(out_m);
       outbox.push_back(std::move(p.f));
-      partial.erase(tile_of[u]);
+      partial.erase(first);
     }
   };
   auto add_tile = [&](Tile t) {

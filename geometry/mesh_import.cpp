@@ -35,19 +35,49 @@ constexpr unsigned kAssimpFlags = aiProcess_Triangulate | aiProcess_JoinIdentica
 
 RawMesh from_assimp(const aiScene* scene, const std::filesystem::path& path);
 
+// Between assimp's import and its post-processing: every face must have vertices that exist, and each mesh's
+// primitive-type flags are recomputed from its faces. assimp 5.2.5's importers can leave flags that disagree
+// with the faces (a fuzzed PLY), and its triangulation step then aborts the process on an ai_assert.
+const aiScene* checked_post_processing(Assimp::Importer& importer, const aiScene* scene,
+                                       const std::filesystem::path& path) {
+  if (scene == nullptr) fail(path, std::string("cannot read mesh (assimp): ") + importer.GetErrorString());
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    aiMesh* am = scene->mMeshes[m];  // the importer's own scene, not yet post-processed
+    if (am == nullptr || (am->mNumFaces > 0 && am->mFaces == nullptr) || (am->mNumVertices > 0 && !am->mVertices))
+      fail(path, "cannot read mesh (assimp): mesh " + std::to_string(m) + " is incomplete");
+    unsigned types = 0;
+    for (unsigned f = 0; f < am->mNumFaces; ++f) {
+      const aiFace& face = am->mFaces[f];
+      if (face.mNumIndices == 0 || face.mIndices == nullptr)
+        fail(path, "mesh " + std::to_string(m) + " face " + std::to_string(f) + " has no vertices");
+      for (unsigned k = 0; k < face.mNumIndices; ++k)
+        if (face.mIndices[k] >= am->mNumVertices)
+          fail(path, "mesh " + std::to_string(m) + " face " + std::to_string(f) + " uses vertex index " +
+                         std::to_string(face.mIndices[k]) + ", but the mesh has only " +
+                         std::to_string(am->mNumVertices) + " vertices");
+      types |= face.mNumIndices == 1   ? aiPrimitiveType_POINT
+               : face.mNumIndices == 2 ? aiPrimitiveType_LINE
+               : face.mNumIndices == 3 ? aiPrimitiveType_TRIANGLE
+                                       : aiPrimitiveType_POLYGON;
+    }
+    am->mPrimitiveTypes = types;
+  }
+  scene = importer.ApplyPostProcessing(kAssimpFlags);
+  if (scene == nullptr) fail(path, std::string("cannot read mesh (assimp): ") + importer.GetErrorString());
+  return scene;
+}
+
 RawMesh read_with_assimp(const std::filesystem::path& path) {
   Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(path.string(), kAssimpFlags);
-  if (scene == nullptr) fail(path, std::string("cannot read mesh (assimp): ") + importer.GetErrorString());
+  const aiScene* scene = checked_post_processing(importer, importer.ReadFile(path.string(), 0), path);
   return from_assimp(scene, path);
 }
 
 RawMesh read_with_assimp_bytes(const std::string& bytes, const std::filesystem::path& path) {
   Assimp::Importer importer;
   const std::string hint = lower_extension(path).empty() ? "" : lower_extension(path).substr(1);
-  const aiScene* scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(), kAssimpFlags, hint.c_str());
-  if (scene == nullptr) fail(path, std::string("cannot read mesh (assimp): ") + importer.GetErrorString());
-  return from_assimp(scene, path);
+  const aiScene* raw = importer.ReadFileFromMemory(bytes.data(), bytes.size(), 0, hint.c_str());
+  return from_assimp(checked_post_processing(importer, raw, path), path);
 }
 
 RawMesh from_assimp(const aiScene* scene, const std::filesystem::path& path) {

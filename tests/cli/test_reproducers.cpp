@@ -63,6 +63,9 @@ TEST(Reproducers, EachEndsInAClearInputError) {
       // Found by tests/fuzz (obj target): an mtllib name too long for the OS made the missing-library check throw
       // std::filesystem_error (exit 1) instead of warning.
       {"obj-mtllib-name-too-long.obj", {"inspect", "FILE", "--no-rays"}, "empty mesh: no triangles"},
+      // Found by tests/fuzz (mesh target): a face with no vertices left assimp's primitive flags wrong, and its
+      // triangulation aborted the process on an ai_assert (exit 134).
+      {"ply-assimp-triangulate-abort.ply", {"inspect", "FILE", "--no-rays"}, "face 0 has no vertices"},
   };
   for (const Case& c : cases) expect_clean_refusal(c, kData / c.file);
   EXPECT_FALSE(fs::exists("/tmp/facetray-repro.exr"));

@@ -126,6 +126,40 @@ RawMesh from_assimp(const aiScene* scene, const std::filesystem::path& path) {
   return mesh;
 }
 
+// A PLY header (PLY format, Turk 1994) before assimp reads it: "ply", then lines up to "end_header", with every
+// declared element count no larger than the bytes that follow (each element takes at least one). assimp 5.2.5
+// loops for minutes on a header without end_header, and allocates what the counts declare.
+void check_ply_header(std::string_view head, uint64_t file_size, const std::filesystem::path& path) {
+  if (head.substr(0, 3) != "ply") fail(path, "not a PLY file (no 'ply' on the first line)");
+  size_t at = 0;
+  uint64_t elements = 0;
+  while (at < head.size()) {
+    const size_t nl = head.find('\n', at);
+    if (nl == std::string_view::npos) break;
+    std::string_view line = head.substr(at, nl - at);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    at = nl + 1;
+    if (line == "end_header") {
+      if (elements > file_size - at)
+        fail(path, "PLY header declares " + std::to_string(elements) + " elements; the file has " +
+                       std::to_string(file_size - at) + " bytes after the header");
+      return;
+    }
+    if (line.substr(0, 8) == "element ") {
+      const size_t sp = line.rfind(' ');
+      uint64_t n = 0;
+      for (char c : line.substr(sp + 1)) {
+        if (c < '0' || c > '9' || n > (uint64_t(1) << 40)) fail(path, "PLY header: bad element count in '" + std::string(line) + "'");
+        n = 10 * n + uint64_t(c - '0');
+      }
+      elements += n;
+    }
+  }
+  fail(path, "PLY header has no 'end_header' line within its first " + std::to_string(head.size()) + " bytes");
+}
+
+constexpr size_t kPlyHeaderMax = 1 << 16;
+
 // The checks every reader's output must pass, so bad data never reaches the solver.
 void validate(const std::filesystem::path& path, const RawMesh& mesh) {
   if (mesh.triangles.empty()) fail(path, "empty mesh: no triangles");
@@ -161,6 +195,13 @@ RawMesh read_mesh(const std::filesystem::path& path) {
   }
   // The GLB header's lengths are checked against the file before assimp or tinygltf allocate them.
   if (lower_extension(path) == ".glb") detail::check_glb_file(path);
+  if (lower_extension(path) == ".ply") {
+    std::ifstream in(path, std::ios::binary);
+    std::string head(kPlyHeaderMax, '\0');
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    head.resize(static_cast<size_t>(in.gcount()));
+    check_ply_header(head, std::filesystem::file_size(path, ec), path);
+  }
   // OBJ, the common case for large meshes, bypasses assimp: its importer peaks near 1 kB per triangle.
   RawMesh mesh = lower_extension(path) == ".obj"    ? detail::read_obj(path)
                  : detail::gltf_uses_draco(path) ? detail::read_gltf_tinygltf(path)
@@ -174,6 +215,7 @@ RawMesh read_mesh_bytes(const std::string& bytes, const std::filesystem::path& n
   const std::string ext = lower_extension(name);
   const bool glb = ext == ".glb";
   if (glb) detail::check_glb(bytes, bytes.size(), name);
+  if (ext == ".ply") check_ply_header(std::string_view(bytes).substr(0, kPlyHeaderMax), bytes.size(), name);
   RawMesh mesh = ext == ".obj" ? detail::read_obj_bytes(bytes, name)
                  : (glb || ext == ".gltf") && detail::gltf_uses_draco_bytes(bytes, glb)
                      ? detail::read_gltf_tinygltf_bytes(bytes, glb, name)

@@ -48,9 +48,11 @@ for t in "${targets[@]}"; do
   dict=()
   [ -f "$root/tests/fuzz/dict/$t.dict" ] && dict=(-dict="$root/tests/fuzz/dict/$t.dict")
   log="$build/findings/$t.log"
+  # Inputs a little larger than the seeds: the text formats slow down with length, and large inputs find little more.
+  case "$t" in spad|csv|model|directions|environment) max_len=8192 ;; *) max_len=65536 ;; esac
   # -rss_limit_mb and -timeout turn a huge allocation or a hang into a finding; -fork 0 keeps one process.
   "$build/fuzz/fuzz_$t" "$corpus" "$root/tests/fuzz/corpus/$t" "${dict[@]}" -max_total_time="$seconds" \
-    -rss_limit_mb=2048 -timeout=10 -max_len=65536 -print_final_stats=1 -artifact_prefix="$findings/" \
+    -rss_limit_mb=2048 -timeout=10 -max_len="$max_len" -print_final_stats=1 -artifact_prefix="$findings/" \
     >"$log" 2>&1 || true
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)

@@ -66,6 +66,8 @@ TEST(Reproducers, EachEndsInAClearInputError) {
       // Found by tests/fuzz (mesh target): a face with no vertices left assimp's primitive flags wrong, and its
       // triangulation aborted the process on an ai_assert (exit 134).
       {"ply-assimp-triangulate-abort.ply", {"inspect", "FILE", "--no-rays"}, "face 0 has no vertices"},
+      // Found by tests/fuzz (mesh target): assimp loops for minutes on a PLY header without end_header.
+      {"ply-no-end-header.ply", {"inspect", "FILE", "--no-rays"}, "PLY header has no 'end_header' line"},
   };
   for (const Case& c : cases) expect_clean_refusal(c, kData / c.file);
   EXPECT_FALSE(fs::exists("/tmp/facetray-repro.exr"));

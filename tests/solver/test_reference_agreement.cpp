@@ -103,7 +103,8 @@ void check(const std::string& what, const std::vector<double>& e, double mean_bo
   std::cout << "  " << what << ": mean " << mean(e) << ", worst " << worst(e) << "\n";
 }
 
-// 16 directions; 4 under the sanitizers (scripts/sanitize.sh), where the same checks run ~10x slower.
+// 16 directions; under the sanitizers (scripts/sanitize.sh), where the same checks run ~10x slower, every fourth
+// of the same 16.
 #ifdef FACETRAY_SANITIZED
 constexpr int kDirections = 4;
 #else
@@ -124,7 +125,9 @@ void agree(const std::string& mesh, SolverMethod method) {
     for (const auto& v : g.vertices) R = std::max(R, (v - g.spec.reference_point).norm());
     Errors e;
     double own = 0;  // the reference's own error, largest over directions and vectors (two seeds, flat plate)
-    for (const Vector3d& d : fibonacci(kDirections)) {
+    const std::vector<Vector3d> all = fibonacci(16);
+    for (size_t k = 0; k < all.size(); k += 16 / kDirections) {
+      const Vector3d& d = all[k];
       const DirectionResult r = solver.solve(d);
       first_hit += r.method == SolverMethod::first_hit;
       const ref::FirstHitResult a = array.trace(d, pixel, stream(law), true, 1);

@@ -37,7 +37,10 @@ set(FACETRAY_PYTEST_ENV "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FACETRAY_EXE=$<TA
 if(FACETRAY_SANITIZE)
   # The instrumented module runs in an uninstrumented interpreter: the ASan runtime is preloaded, and the
   # interpreter's own never-freed start-up allocations are not leak reports.
+  # libstdc++ is preloaded too: without it in the process first, ASan's __cxa_throw interceptor finds no real
+  # function and aborts on the module's first C++ exception.
   execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE asan OUTPUT_STRIP_TRAILING_WHITESPACE)
-  list(APPEND FACETRAY_PYTEST_ENV "LD_PRELOAD=${asan}" "ASAN_OPTIONS=detect_leaks=0")
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so OUTPUT_VARIABLE stdcxx OUTPUT_STRIP_TRAILING_WHITESPACE)
+  list(APPEND FACETRAY_PYTEST_ENV "LD_PRELOAD=${asan}:${stdcxx}" "ASAN_OPTIONS=detect_leaks=0")
 endif()
 set_tests_properties(python_facetray PROPERTIES ENVIRONMENT "${FACETRAY_PYTEST_ENV}" TIMEOUT 600 LABELS python)

@@ -34,6 +34,8 @@ fi
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export LSAN_OPTIONS="suppressions=$root/scripts/lsan.supp:print_suppressions=0"
+# Open MPI unloads its plugins at exit, which would leave their leaks as "<unknown module>": keep them loaded.
+export OMPI_MCA_mca_base_component_disable_dlclose=1
 [ -x /usr/lib/llvm-16/bin/llvm-symbolizer ] && export ASAN_SYMBOLIZER_PATH=/usr/lib/llvm-16/bin/llvm-symbolizer
 cd "$build"
 ctest --output-on-failure -j"$(nproc)" "$@"

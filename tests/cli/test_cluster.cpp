@@ -5,6 +5,7 @@
 
 #include <signal.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -161,8 +162,20 @@ echo 4242
 // mpirun as root needs --allow-run-as-root, more ranks than cores --oversubscribe; single-copy shared memory
 // (CMA) is off because containers often forbid the ptrace it needs.
 std::vector<std::string> mpirun(int ranks) {
-  return {FACETRAY_MPIEXEC, "--allow-run-as-root", "--oversubscribe", "--bind-to", "none", "--mca",
-          "btl_vader_single_copy_mechanism", "none", "-n", std::to_string(ranks), FACETRAY_EXE};
+  std::vector<std::string> argv;
+#ifdef FACETRAY_SANITIZED
+  // Open MPI's start-up leaks are suppressed by library name (scripts/lsan.supp), which needs whole stacks through
+  // its uninstrumented code: the slow unwinder, for the ranks only.
+  const char* asan = std::getenv("ASAN_OPTIONS");
+  argv = {"/usr/bin/env", std::string("ASAN_OPTIONS=") + (asan ? asan : "") + ":fast_unwind_on_malloc=0"};
+#endif
+  for (const std::string& a : {std::string(FACETRAY_MPIEXEC), std::string("--allow-run-as-root"),
+                               std::string("--oversubscribe"), std::string("--bind-to"), std::string("none"),
+                               std::string("--mca"), std::string("btl_vader_single_copy_mechanism"),
+                               std::string("none"), std::string("-n"), std::to_string(ranks),
+                               std::string(FACETRAY_EXE)})
+    argv.push_back(a);
+  return argv;
 }
 
 Finished mpi_build(int ranks, std::vector<std::string> args, const fs::path& err) {

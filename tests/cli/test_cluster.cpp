@@ -3,11 +3,18 @@
 // the table readers; bad shard sets refused by merge with the file named.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
+#include <unistd.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "tests/cli/child_process.hpp"
@@ -178,6 +185,26 @@ std::vector<std::string> mpirun(int ranks) {
   return argv;
 }
 
+// The processes whose parent is `parent` (from /proc).
+std::vector<pid_t> children_of(pid_t parent) {
+  std::vector<pid_t> out;
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream stat(e.path() / "stat");
+    std::string line;
+    std::getline(stat, line);
+    const size_t close = line.rfind(')');  // "pid (comm) state ppid ..."
+    if (close == std::string::npos) continue;
+    std::istringstream rest(line.substr(close + 2));
+    char state;
+    pid_t ppid = 0;
+    rest >> state >> ppid;
+    if (ppid == parent) out.push_back(static_cast<pid_t>(std::stoi(name)));
+  }
+  return out;
+}
+
 Finished mpi_build(int ranks, std::vector<std::string> args, const fs::path& err) {
   std::vector<std::string> argv = mpirun(ranks);
   argv.insert(argv.end(), args.begin(), args.end());
@@ -198,8 +225,8 @@ TEST_F(ClusterCli, TwoAndThreeMpiRanksGiveTheOneProcessBytes) {
   }
 }
 
-// kill -9 of the whole run (mpirun and every rank) at a checkpoint, then --resume on another rank count and on
-// one process: the very same bytes.
+// kill -9 of the whole run (every rank, then mpirun) at a checkpoint, then --resume on another rank count: the
+// very same bytes.
 TEST_F(ClusterCli, KillNineUnderMpiThenResumeGivesTheSameBytes) {
   const fs::path out = dir_ / "mpi-killed.exr", ckpt = dir_ / "mpi-killed.exr.partial";
   auto args = box_args(model_, out);
@@ -208,8 +235,18 @@ TEST_F(ClusterCli, KillNineUnderMpiThenResumeGivesTheSameBytes) {
   argv.insert(argv.end(), args.begin(), args.end());
   const auto child = facetray::test::start_child(argv, dir_ / "mpi-killed.err");
   ASSERT_TRUE(wait_until_exists(ckpt, 60.0)) << "no checkpoint appeared";
-  ::kill(-child.pid, SIGKILL);  // the process group: mpirun and the ranks it forked
+  // Every rank at once, as a node failure would (mpirun starts them in their own process groups), then mpirun.
+  for (pid_t rank : children_of(child.pid)) ::kill(rank, SIGKILL);
+  ::kill(child.pid, SIGKILL);
   wait_for(child);
+  // The ranks are mpirun's children, not ours: wait until rank 0 has died and the kernel has dropped its lock.
+  for (int k = 0; k < 3000; ++k) {
+    const int fd = ::open((out.string() + ".lock").c_str(), O_RDWR | O_CLOEXEC);
+    const bool free = fd < 0 || ::flock(fd, LOCK_EX | LOCK_NB) == 0;
+    if (fd >= 0) ::close(fd);
+    if (free) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
   EXPECT_FALSE(fs::exists(out));
   args.push_back("--resume");
   const Finished f = mpi_build(3, args, dir_ / "mpi-resumed.err");

@@ -5,11 +5,14 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
+#include <vector>
 
 #include "geometry/error.hpp"
 #include "geometry/gltf_draco.hpp"
@@ -133,6 +136,7 @@ void check_ply_header(std::string_view head, uint64_t file_size, const std::file
   if (head.substr(0, 3) != "ply") fail(path, "not a PLY file (no 'ply' on the first line)");
   size_t at = 0;
   uint64_t elements = 0;
+  bool elements_seen = false;
   while (at < head.size()) {
     const size_t nl = head.find('\n', at);
     if (nl == std::string_view::npos) break;
@@ -145,6 +149,25 @@ void check_ply_header(std::string_view head, uint64_t file_size, const std::file
                        std::to_string(file_size - at) + " bytes after the header");
       return;
     }
+    // Every header line is one of the PLY statements, properties with known types: assimp 5.2.5 reads a
+    // malformed property line ("prorp etyfloat y") into a runaway allocation.
+    std::vector<std::string_view> tok;
+    for (size_t b = 0; b < line.size();) {
+      const size_t e = std::min(line.find_first_of(" \t", b), line.size());
+      if (e > b) tok.push_back(line.substr(b, e - b));
+      b = e + 1;
+    }
+    static const std::set<std::string_view> kTypes = {"char", "uchar", "short", "ushort", "int", "uint", "float",
+                                                      "double", "int8", "uint8", "int16", "uint16", "int32",
+                                                      "uint32", "float32", "float64"};
+    const std::string_view key = tok.empty() ? std::string_view() : tok[0];
+    const bool ok = key == "ply" || key == "format" || key == "comment" || key == "obj_info" ||
+                    (key == "element" && tok.size() == 3) ||
+                    (key == "property" && elements_seen && tok.size() == 3 && kTypes.count(tok[1])) ||
+                    (key == "property" && elements_seen && tok.size() == 5 && tok[1] == "list" &&
+                     kTypes.count(tok[2]) && kTypes.count(tok[3]));
+    if (!ok) fail(path, "PLY header line '" + std::string(line.substr(0, 80)) + "' is not a PLY header statement");
+    if (key == "element") elements_seen = true;
     if (line.substr(0, 8) == "element ") {
       const size_t sp = line.rfind(' ');
       uint64_t n = 0;

@@ -64,10 +64,14 @@ TEST(Reproducers, EachEndsInAClearInputError) {
       // std::filesystem_error (exit 1) instead of warning.
       {"obj-mtllib-name-too-long.obj", {"inspect", "FILE", "--no-rays"}, "empty mesh: no triangles"},
       // Found by tests/fuzz (mesh target): a face with no vertices left assimp's primitive flags wrong, and its
-      // triangulation aborted the process on an ai_assert (exit 134).
-      {"ply-assimp-triangulate-abort.ply", {"inspect", "FILE", "--no-rays"}, "face 0 has no vertices"},
+      // triangulation aborted the process on an ai_assert (exit 134). The fuzzed file now stops at its header;
+      // the hand-made one (a valid header, a face of 0 vertices) reaches the face check.
+      {"ply-assimp-triangulate-abort.ply", {"inspect", "FILE", "--no-rays"}, "is not a PLY header statement"},
+      {"ply-face-without-vertices.ply", {"inspect", "FILE", "--no-rays"}, "face 1 has no vertices"},
       // Found by tests/fuzz (mesh target): assimp loops for minutes on a PLY header without end_header.
-      {"ply-no-end-header.ply", {"inspect", "FILE", "--no-rays"}, "PLY header has no 'end_header' line"},
+      {"ply-no-end-header.ply", {"inspect", "FILE", "--no-rays"}, "'end[header' is not a PLY header statement"},
+      // Found by tests/fuzz (mesh target): a malformed property line made assimp allocate 15 GB.
+      {"ply-malformed-property-oom.ply", {"inspect", "FILE", "--no-rays"}, "is not a PLY header statement"},
   };
   for (const Case& c : cases) expect_clean_refusal(c, kData / c.file);
   EXPECT_FALSE(fs::exists("/tmp/facetray-repro.exr"));

@@ -259,6 +259,12 @@ bool gltf_uses_draco_bytes(std::string_view bytes, bool glb) {
   return !j.is_discarded() && j.is_object() && lists_draco(j);
 }
 
+void check_gltf_json(std::string_view bytes, const std::filesystem::path& path) {
+  const json j = json::parse(bytes.begin(), bytes.end(), nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded() || !j.is_object() || !j.contains("asset"))
+    fail(path, "not a glTF file: its JSON does not parse to an object with an 'asset'");
+}
+
 bool gltf_uses_draco(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
   for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));

@@ -18,6 +18,9 @@ bool gltf_uses_draco_bytes(std::string_view bytes, bool glb);
 // before any reader allocates what the header claims.
 void check_glb(std::string_view head, uint64_t file_size, const std::filesystem::path& path);
 void check_glb_file(const std::filesystem::path& path);
+// InputError unless a .gltf file's text is a JSON object with an "asset" (glTF 2.0, 5.1): checked before assimp,
+// whose fall-back to guessing the format from the content can hang on other importers (its irrMesh reader).
+void check_gltf_json(std::string_view bytes, const std::filesystem::path& path);
 
 // Reads every TRIANGLES / TRIANGLE_STRIP / TRIANGLE_FAN primitive of the default scene with node transforms
 // applied; material names come from the glTF materials. Validation of the result is left to read_mesh.

@@ -9,6 +9,7 @@
 #include <cctype>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <set>
 #include <sstream>
@@ -218,6 +219,11 @@ RawMesh read_mesh(const std::filesystem::path& path) {
   }
   // The GLB header's lengths are checked against the file before assimp or tinygltf allocate them.
   if (lower_extension(path) == ".glb") detail::check_glb_file(path);
+  if (lower_extension(path) == ".gltf") {
+    std::ifstream in(path, std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    detail::check_gltf_json(text, path);
+  }
   if (lower_extension(path) == ".ply") {
     std::ifstream in(path, std::ios::binary);
     std::string head(kPlyHeaderMax, '\0');
@@ -239,6 +245,7 @@ RawMesh read_mesh_bytes(const std::string& bytes, const std::filesystem::path& n
   const bool glb = ext == ".glb";
   if (glb) detail::check_glb(bytes, bytes.size(), name);
   if (ext == ".ply") check_ply_header(std::string_view(bytes).substr(0, kPlyHeaderMax), bytes.size(), name);
+  if (ext == ".gltf") detail::check_gltf_json(bytes, name);
   RawMesh mesh = ext == ".obj" ? detail::read_obj_bytes(bytes, name)
                  : (glb || ext == ".gltf") && detail::gltf_uses_draco_bytes(bytes, glb)
                      ? detail::read_gltf_tinygltf_bytes(bytes, glb, name)

@@ -13,6 +13,7 @@ FACETRAY_SETUP_PACKAGES_ONLY=1 source "$root/scripts/setup.sh"
 if ! dpkg-query -W -f='${Status}' llvm-16 2>/dev/null | grep -q "install ok installed"; then
   sudo_cmd=""
   [ "$(id -u)" -ne 0 ] && sudo_cmd="sudo"
+  $sudo_cmd apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends llvm-16 >/dev/null
 fi
 

@@ -70,6 +70,9 @@ TEST(Reproducers, EachEndsInAClearInputError) {
       {"ply-face-without-vertices.ply", {"inspect", "FILE", "--no-rays"}, "face 1 has no vertices"},
       // Found by tests/fuzz (mesh target): assimp loops for minutes on a PLY header without end_header.
       {"ply-no-end-header.ply", {"inspect", "FILE", "--no-rays"}, "'end[header' is not a PLY header statement"},
+      // Found by tests/fuzz (mesh target): a .gltf that is no JSON sent assimp guessing the format from the
+      // content, and its irrMesh reader hung.
+      {"gltf-not-json-assimp-hang.gltf", {"inspect", "FILE", "--no-rays"}, "not a glTF file"},
       // Found by tests/fuzz (mesh target): a malformed property line made assimp allocate 15 GB.
       {"ply-malformed-property-oom.ply", {"inspect", "FILE", "--no-rays"}, "is not a PLY header statement"},
   };

@@ -10,7 +10,6 @@
 #include <deque>
 #include <exception>
 #include <iostream>
-#include <map>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -141,18 +140,22 @@ class TilePool {
   bool closed_ = false;
 };
 
-// `threads` solver threads draining `pool`; each finished direction goes to on_done(u, result).
+// `threads` solver threads draining `pool`, one tile per thread at a time; each finished tile goes whole to
+// on_tile(tile, results), results in the tile's order.
 class SolverThreads {
  public:
-  template <class OnDone>
-  SolverThreads(int threads, const Solver& solver, const GridNodes& nodes, TilePool& pool, OnDone on_done) {
+  template <class OnTile>
+  SolverThreads(int threads, const Solver& solver, const GridNodes& nodes, TilePool& pool, OnTile on_tile) {
     running_.store(threads);
     for (int k = 0; k < threads; ++k)
-      threads_.emplace_back([&, on_done] {
+      threads_.emplace_back([&, on_tile] {
         try {
           Tile t;
+          std::vector<DirectionResult> results;
           while (!failed_.load() && pool.take(t)) {
-            for (uint64_t u : t) on_done(static_cast<size_t>(u), solver.solve(nodes.direction(u)));
+            results.clear();
+            for (uint64_t u : t) results.push_back(solver.solve(nodes.direction(u)));
+            on_tile(t, results);
             pool.finished_one();
           }
         } catch (...) {
@@ -216,41 +219,19 @@ void run_worker(const MpiSession& mpi, const Solver& solver, const GridNodes& no
   TilePool pool;
   std::mutex out_m;
   std::vector<Finished> outbox;
-  // Directions finish one by one; a tile's result is sent whole, so results gather per tile here.
-  struct Partial {
+  auto on_tile = [&](const Tile& t, const std::vector<DirectionResult>& results) {
     Finished f;
-    size_t left = 0;
-  };
-  std::mutex part_m;
-  std::map<uint64_t, Partial> partial;  // by the tile's first direction
-  std::map<uint64_t, uint64_t> tile_of;  // direction -> its tile's first direction
-  auto on_done = [&](size_t u, const DirectionResult& r) {
-    std::lock_guard<std::mutex> l(part_m);
-    Partial& p = partial[tile_of[u]];
-    const auto at = std::find(p.f.tile.begin(), p.f.tile.end(), u) - p.f.tile.begin();
-    direction_values(r, basis, p.f.values.data() + static_cast<size_t>(at) * C);
-    if (!r.tolerance_met) ++p.f.untolerated;
-    if (--p.left == 0) {
-      const uint64_t first = tile_of[u];
-      for (uint64_t v : p.f.tile) tile_of.erase(v);
-      std::lock_guard<std::mutex> lo(out_m);
-      outbox.push_back(std::move(p.f));
-      partial.erase(first);
+    f.tile = t;
+    f.values.assign(t.size() * C, 0.0f);
+    for (size_t k = 0; k < t.size(); ++k) {
+      direction_values(results[k], basis, f.values.data() + k * C);
+      if (!results[k].tolerance_met) ++f.untolerated;
     }
-  };
-  auto add_tile = [&](Tile t) {
-    {
-      std::lock_guard<std::mutex> l(part_m);
-      Partial& p = partial[t.front()];
-      p.f.tile = t;
-      p.f.values.assign(t.size() * C, 0.0f);
-      p.left = t.size();
-      for (uint64_t u : t) tile_of[u] = t.front();
-    }
-    pool.add(std::move(t));
+    std::lock_guard<std::mutex> l(out_m);
+    outbox.push_back(std::move(f));
   };
 
-  SolverThreads workers(threads, solver, nodes, pool, on_done);
+  SolverThreads workers(threads, solver, nodes, pool, on_tile);
   bool asked = false;
   // Tiles queued here: refilled below one per thread, up to two per thread, so that no thread waits for the
   // network; results travel with the refill requests (or every half second), so rank 0 sees few messages.
@@ -293,7 +274,7 @@ void run_worker(const MpiSession& mpi, const Solver& solver, const GridNodes& no
       for (uint32_t k = 0; k < n; ++k) {
         Tile t(r.u64());
         r.raw(t.data(), 8 * t.size());
-        add_tile(std::move(t));
+        pool.add(std::move(t));
       }
       if (flag != kMore) pool.close(flag == kCancelled);
       asked = false;
@@ -388,10 +369,12 @@ BuildOutcome build_table_mpi(const MpiSession& mpi, const std::function<RankSetu
   if (cancel) pool.close(true);
   BuildMonitor monitor(p, cfg, nodes_done, solved, cancel);
   {
-    SolverThreads local(threads, *solver, nodes, pool, [&](size_t u, const DirectionResult& r) {
-      direction_values(r, basis, p.values.data() + u * C);
-      if (!r.tolerance_met) untolerated.fetch_add(1, std::memory_order_relaxed);
-      record(u);
+    SolverThreads local(threads, *solver, nodes, pool, [&](const Tile& t, const std::vector<DirectionResult>& r) {
+      for (size_t k = 0; k < t.size(); ++k) {
+        direction_values(r[k], basis, p.values.data() + t[k] * C);
+        if (!r[k].tolerance_met) untolerated.fetch_add(1, std::memory_order_relaxed);
+        record(static_cast<size_t>(t[k]));
+      }
     });
     int finished_ranks = 0;
     try {

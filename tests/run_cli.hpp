@@ -18,6 +18,9 @@ struct CliRun {
   std::string out, err;
 };
 
+// A path quoted for the shell command lines of run_facetray.
+inline std::string quoted(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+
 // `facetray ARGS`, run by the shell (quote paths inside args) in `cwd` when given.
 inline CliRun run_facetray(const std::string& args, const std::filesystem::path& cwd = {}) {
   static std::atomic<int> counter{0};

@@ -32,7 +32,7 @@ using facetray::test::run_facetray;
 using facetray::test::wait_for;
 using facetray::test::wait_until_exists;
 
-std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+std::string q(const fs::path& p) { return facetray::test::quoted(p); }
 
 // The box on a 6 deg grid (1772 solves, about 1.5 s of CPU): long enough to kill after the first 0.2 s checkpoint.
 std::vector<std::string> box_args(const fs::path& model, const fs::path& out) {

@@ -23,7 +23,7 @@ using facetray::test::contains;
 using facetray::test::Finished;
 using facetray::test::run_facetray;
 
-std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+std::string q(const fs::path& p) { return facetray::test::quoted(p); }
 
 // `facetray ARGS` under `ulimit -f KB` (1 KiB blocks in bash), stderr captured.
 Finished with_file_limit(int kb, const std::string& args, const fs::path& err) {

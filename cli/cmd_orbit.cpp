@@ -376,7 +376,9 @@ const Command kOrbit(
       sub.add_option("--duration", o->duration, "Span: a number with s, min, h, d or orbits")->capture_default_str();
       sub.add_option("--step", o->step, "Sample step, same units")->capture_default_str();
       sub.add_option("--out", o->out, "History CSV to write (atomically)");
-      sub.add_option("--atmosphere", o->atmosphere, "exponential | table | file:PATH (altitude_km, density_kg_m3)")
+      sub.add_option("--atmosphere", o->atmosphere,
+                     "exponential | table | file:PATH (altitude_km, density_kg_m3) | harris-priester[:n=N] | "
+                     "nrlmsise00[:f107=F,f107a=F,ap=A] | nrlmsise00:space_weather=PATH (docs/environment.md)")
           ->capture_default_str();
       sub.add_option("--shadow", o->shadow, "conical | cylindrical | none")->capture_default_str();
       sub.add_option("--sun", o->sun, "ephemeris, or a fixed ECI direction X,Y,Z (1 AU)")->capture_default_str();

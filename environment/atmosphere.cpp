@@ -4,10 +4,14 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <sstream>
 
 #include "environment/csv_rows.hpp"
+#include "environment/harris_priester.hpp"
+#include "environment/msis_atmosphere.hpp"
 #include "tables/input_error.hpp"
+#include "tables/text_io.hpp"
 
 namespace facetray::env {
 
@@ -138,12 +142,80 @@ double TabulatedAtmosphere::density(double altitude_m) const {
 
 std::pair<double, double> TabulatedAtmosphere::range_m() const { return {h_.front(), h_.back()}; }
 
+namespace {
+
+// "k=v,k=v" after a model name; every key must be one of `allowed`.
+std::map<std::string, std::string> parse_parameters(const std::string& text, const std::string& model,
+                                                    const std::vector<std::string>& allowed,
+                                                    const std::string& where) {
+  std::map<std::string, std::string> out;
+  std::string list;
+  for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+  size_t start = 0;
+  while (start <= text.size()) {
+    const size_t end = std::min(text.find(',', start), text.size());
+    const std::string item = text.substr(start, end - start);
+    const size_t eq = item.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw InputError(where + ": " + model + ": '" + item + "' is not KEY=VALUE (keys: " + list + ")");
+    const std::string key = item.substr(0, eq);
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
+      throw InputError(where + ": " + model + ": unknown key '" + key + "' (keys: " + list + ")");
+    if (!out.emplace(key, item.substr(eq + 1)).second)
+      throw InputError(where + ": " + model + ": key '" + key + "' is given twice");
+    start = end + 1;
+  }
+  return out;
+}
+
+double number(const std::map<std::string, std::string>& p, const std::string& key, double fallback,
+              const std::string& model, const std::string& where) {
+  auto it = p.find(key);
+  if (it == p.end()) return fallback;
+  const auto v = text::parse_double(it->second);
+  if (!v) throw InputError(where + ": " + model + ": " + key + " = '" + it->second + "' is not a number");
+  return *v;
+}
+
+}  // namespace
+
 std::unique_ptr<Atmosphere> make_atmosphere(const std::string& spec, const std::string& where) {
   if (spec == "exponential") return std::make_unique<ExponentialAtmosphere>();
   if (spec == "table") return std::make_unique<TabulatedAtmosphere>(TabulatedAtmosphere::builtin());
   if (spec.rfind("file:", 0) == 0 && spec.size() > 5)
     return std::make_unique<TabulatedAtmosphere>(TabulatedAtmosphere::from_csv(spec.substr(5)));
-  throw InputError(where + ": unknown atmosphere '" + spec + "' (expected exponential, table or file:PATH)");
+  const size_t colon = spec.find(':');
+  const std::string model = spec.substr(0, colon);
+  const std::string rest = colon == std::string::npos ? "" : spec.substr(colon + 1);
+  if (model == "harris-priester") {
+    const auto p = rest.empty() ? std::map<std::string, std::string>{} : parse_parameters(rest, model, {"n"}, where);
+    try {
+      return std::make_unique<HarrisPriesterAtmosphere>(number(p, "n", 4.0, model, where));
+    } catch (const InputError& e) {
+      throw InputError(where + ": " + e.what());
+    }
+  }
+  if (model == "nrlmsise00") {
+    const auto p = rest.empty() ? std::map<std::string, std::string>{}
+                                : parse_parameters(rest, model, {"f107", "f107a", "ap", "space_weather"}, where);
+    if (auto sw = p.find("space_weather"); sw != p.end()) {
+      if (p.size() > 1)
+        throw InputError(where + ": nrlmsise00: space_weather= gives F10.7 and Ap itself; drop f107, f107a and ap");
+      return std::make_unique<NrlmsiseAtmosphere>(SpaceWeather::from_csv(sw->second));
+    }
+    try {
+      // Defaults: the moderate-activity reference point of the model's check cases (F10.7 = F10.7A = 150, Ap = 4).
+      return std::make_unique<NrlmsiseAtmosphere>(number(p, "f107", 150.0, model, where),
+                                                  number(p, "f107a", 150.0, model, where),
+                                                  number(p, "ap", 4.0, model, where));
+    } catch (const InputError& e) {
+      const std::string m = e.what();
+      throw InputError(m.rfind(where, 0) == 0 ? m : where + ": " + m);
+    }
+  }
+  throw InputError(where + ": unknown atmosphere '" + spec +
+                   "' (expected exponential, table, file:PATH, harris-priester[:n=N], "
+                   "nrlmsise00[:f107=F,f107a=F,ap=A] or nrlmsise00:space_weather=PATH)");
 }
 
 }  // namespace facetray::env

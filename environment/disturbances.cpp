@@ -52,7 +52,8 @@ DisturbanceSample evaluate_disturbances(const DisturbanceSetup& s, double t) {
 
   // Drag: dynamic pressure q = rho v_rel^2 / 2 times the per-unit-q table along v_rel.
   out.altitude = r.norm() - kEarthRadius;
-  out.density = s.atmosphere->density(out.altitude);
+  const Epoch now = s.orbit->elements().epoch.plus_seconds(t);
+  out.density = s.atmosphere->density(AtmosphereQuery{r, now, r_sun});
   const Eigen::Vector3d v_rel = relative_velocity(r, out.state.v);
   out.speed_rel = v_rel.norm();
   out.dynamic_pressure = 0.5 * out.density * out.speed_rel * out.speed_rel;
@@ -60,7 +61,7 @@ DisturbanceSample evaluate_disturbances(const DisturbanceSetup& s, double t) {
   set(Disturbance::drag, table.drag(out.wind_body), out.dynamic_pressure);
 
   // Torque-only disturbances.
-  const Eigen::Vector3d b_eci = s.field.field_eci(r, s.orbit->elements().epoch.plus_seconds(t));
+  const Eigen::Vector3d b_eci = s.field.field_eci(r, now);
   out.field_body = a_bn * b_eci;
   if (s.inertia)
     out.loads[static_cast<int>(Disturbance::gravity_gradient)].torque =

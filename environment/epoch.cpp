@@ -1,6 +1,7 @@
 // ISO-8601 UTC epochs, Julian dates and GMST (environment/epoch.hpp).
 #include "environment/epoch.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <regex>
@@ -91,6 +92,18 @@ std::string format_epoch(const Epoch& e) {
   std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02lld:%02lld:%02lld.%03lldZ", year, month, day, ms / 3600000,
                 (ms / 60000) % 60, (ms / 1000) % 60, ms % 1000);
   return buf;
+}
+
+CivilTime civil_time(const Epoch& e) {
+  CivilTime c;
+  const double z = std::floor(e.jd + 0.5);
+  double frac = 0.0;
+  calendar_from_jd(z, c.year, c.month, c.day, frac);
+  c.day_number = static_cast<long long>(z);
+  c.seconds_of_day = std::clamp((e.jd + 0.5 - z) * kSecondsPerDay, 0.0, std::nextafter(kSecondsPerDay, 0.0));
+  c.day_of_year = c.day;
+  for (int m = 1; m < c.month; ++m) c.day_of_year += days_in_month(c.year, m);
+  return c;
 }
 
 double gmst_rad(const Epoch& e) {

@@ -25,6 +25,16 @@ Epoch parse_epoch(const std::string& text, const std::string& where);
 // "YYYY-MM-DDTHH:MM:SS.sssZ" for an epoch (rounded to the millisecond).
 std::string format_epoch(const Epoch& e);
 
+// The civil (UTC) calendar date of an epoch: what day-of-year driven models (NRLMSISE-00) and daily indices
+// (space weather) are keyed by.
+struct CivilTime {
+  int year = 2000, month = 1, day = 1;
+  int day_of_year = 1;          // 1..366
+  double seconds_of_day = 0.0;  // [0, 86400)
+  long long day_number = 0;     // floor(JD + 0.5): consecutive integers for consecutive civil days
+};
+CivilTime civil_time(const Epoch& e);
+
 // Greenwich mean sidereal angle in rad, [0, 2 pi), IAU-82 (Vallado Eq. 3-47 / Algorithm 15), for a UT1 date.
 double gmst_rad(const Epoch& e);
 

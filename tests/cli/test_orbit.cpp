@@ -255,3 +255,51 @@ TEST_F(OrbitCli, BadInputsExitWithStatus2) {
     EXPECT_FALSE(fs::exists(out)) << args;  // no partial output
   }
 }
+
+TEST_F(OrbitCli, HarrisPriesterDensityFollowsTheBulge) {
+  // Equatorial circular orbit at 420 km, a tabulated Harris-Priester height, with the Sun fixed on ECI +X: the
+  // bulge apex lies at right ascension 30 deg, so rho = rho_min + (rho_max - rho_min) ((1 + cos(u - 30))/2)^(n/2)
+  // with Montenbruck & Gill's 420 km row, 1.558e-12 and 5.684e-12 kg/m^3 (typed from the book).
+  const fs::path out = dir_ / "hp.csv";
+  const CliRun r = run(base() + " --orbit alt=420,e=0,i=0,raan=0,argp=0,nu=0 --epoch 2026-03-20T00:00:00" +
+                       " --attitude nadir --sun 1,0,0 --atmosphere harris-priester:n=2 --duration 1orbits" +
+                       " --step 60s --json --out '" + out.string() + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("harris-priester"), std::string::npos);
+  const auto rows = read_csv(out);
+  ASSERT_GT(rows.size(), 80u);
+  for (const auto& row : rows) {
+    const double u = std::atan2(row.at("y_m"), row.at("x_m"));
+    const double rho = 1.558e-12 + (5.684e-12 - 1.558e-12) * (1 + std::cos(u - 30.0 * M_PI / 180.0)) / 2;
+    EXPECT_NEAR(row.at("density_kg_m3"), rho, 1e-6 * rho) << row.at("t_s");
+  }
+}
+
+TEST_F(OrbitCli, NrlmsiseRunsAndSpaceWeatherGapsAreNamed) {
+  const fs::path out = dir_ / "msis.csv";
+  const std::string orbit = " --orbit alt=400,i=51.6 --epoch 2026-06-21T00:00:00 --duration 1orbits --step 60s";
+  CliRun r = run(base() + orbit + " --atmosphere nrlmsise00:f107=150,f107a=150,ap=4 --json --out '" +
+                 out.string() + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("nrlmsise00 (F10.7 = 150"), std::string::npos);
+  // At 400 km and moderate activity NRLMSISE-00 gives a few 1e-12 kg/m^3 (its check case 1 at 400 km is 4.07e-12
+  // kg/m^3 by day): every sample lies within a factor of ten of that, and day and night differ.
+  double lo = 1.0, hi = 0.0;
+  for (const auto& row : read_csv(out)) {
+    lo = std::min(lo, row.at("density_kg_m3"));
+    hi = std::max(hi, row.at("density_kg_m3"));
+  }
+  EXPECT_GT(lo, 4.07e-13);
+  EXPECT_LT(hi, 4.07e-11);
+  EXPECT_GT(hi / lo, 1.5);
+  // A space-weather file that lacks the run's days: exit 2, the file and the missing date named, no history.
+  const fs::path sw = dir_ / "sw.csv";
+  std::ofstream(sw) << "DATE,AP1,AP2,AP3,AP4,AP5,AP6,AP7,AP8,AP_AVG,F10.7_OBS,F10.7_OBS_CENTER81\n"
+                       "2026-01-01,3,3,3,3,3,3,3,3,3,140,145\n";
+  fs::remove(out);
+  r = run(base() + orbit + " --atmosphere 'nrlmsise00:space_weather=" + sw.string() + "' --out '" + out.string() +
+          "'");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find(sw.string() + ": no space weather for 2026-06-2"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}

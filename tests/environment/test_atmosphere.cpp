@@ -71,7 +71,10 @@ TEST(TabulatedAtmosphere, CsvLoadsAndInterpolates) {
   EXPECT_NEAR(atm.density(250e3), 1e-10, 1e-22);  // geometric mean of 1e-9 and 1e-11
   EXPECT_NEAR(atm.density(400e3), 1e-12, 1e-24);
   const auto via_spec = make_atmosphere("file:" + path.string(), "--atmosphere");
-  EXPECT_NEAR(via_spec->density(350e3), std::sqrt(1e-11 * 1e-12), 1e-24);
+  // Through the interface: a place 350 km above the spherical Earth, whatever the time and the Sun.
+  AtmosphereQuery q;
+  q.r_eci = Eigen::Vector3d(0.0, -(kEarthRadius + 350e3), 0.0);
+  EXPECT_NEAR(via_spec->density(q), std::sqrt(1e-11 * 1e-12), 1e-24);
 }
 
 TEST(TabulatedAtmosphere, CsvErrorsNameFileAndLine) {

@@ -114,6 +114,17 @@ ViewImage render_view(const Scene& scene, const ViewSettings& settings) {
       bool any = false;
       for (int l = 0; l < 16; ++l) {
         svalid[l] = 0;
+        // Inactive lanes hold a well-formed ray too: with them unset, Embree 3.13.5's AVX2 path failed its
+        // ray.valid() assertion on a machine of this workplace (2026-12-21).
+        sr.org_x[l] = sr.org_y[l] = sr.org_z[l] = 0.0f;
+        sr.dir_x[l] = 1.0f;
+        sr.dir_y[l] = sr.dir_z[l] = 0.0f;
+        sr.tnear[l] = 0.0f;
+        sr.tfar[l] = 0.0f;
+        sr.time[l] = 0.0f;
+        sr.mask[l] = 0xFFFFFFFFu;
+        sr.id[l] = unsigned(l);
+        sr.flags[l] = 0;
         if (l >= m || g.triangles.empty() || rh.hit.geomID[l] == RTC_INVALID_GEOMETRY_ID) continue;
         const size_t px = size_t(j) * n + i0 + l;
         Sample& s = samples[px];

@@ -1,14 +1,20 @@
-// `facetray solve MODEL --dir X,Y,Z [--dir ...] [--dirs FILE] [--json]`: ray-traced SRP and drag per direction.
+// `facetray solve MODEL --dir X,Y,Z [--dir ...] [--dirs FILE] [--json] [--format basilisk-xml --out FILE
+// [--solar-flux W_m2]]`: ray-traced SRP and drag per direction, optionally as Basilisk's lookup XML too.
 #include <iomanip>
 #include <iostream>
 
 #include "cli/command.hpp"
 #include "cli/directions.hpp"
+#include "cli/export_basilisk.hpp"
 #include "cli/json_out.hpp"
 #include "cli/ray_options.hpp"
+#include "environment/constants.hpp"
+#include "facetray/version.hpp"
 #include "geometry/geometry.hpp"
 #include "solver/solver.hpp"
+#include "solver/table_builder.hpp"
 #include "tables/input_error.hpp"
+#include "tables/text_io.hpp"
 
 namespace facetray::cli {
 namespace {
@@ -19,7 +25,20 @@ struct SolveOptions {
   std::string dirs_file;
   bool json = false;
   RayOptions rays;
+  std::string format, out;                 // --format basilisk-xml --out FILE: the results as a lookup file too
+  double solar_flux = env::kSolarFlux1AU;  // W/m^2 at 1 AU, basilisk-xml only
+  bool solar_flux_given = false;
 };
+
+// The option combinations, checked before any ray is cast; returns P at 1 AU (0 without --format).
+double check_output_options(const SolveOptions& o) {
+  if (!o.format.empty() && o.format != "basilisk-xml")
+    throw InputError("--format: '" + o.format + "'; expected basilisk-xml");
+  if (!o.format.empty() && o.out.empty()) throw InputError("--out: required with --format basilisk-xml");
+  if (o.format.empty() && !o.out.empty()) throw InputError("--out: needs --format basilisk-xml");
+  if (o.format.empty() && o.solar_flux_given) throw InputError("--solar-flux: applies to --format basilisk-xml only");
+  return o.format.empty() ? 0.0 : basilisk_pressure_1au(o.solar_flux);
+}
 
 nlohmann::json result_json(const DirectionResult& r) {
   return {{"dir", vec_json(r.dir)},
@@ -53,14 +72,17 @@ void print_text(const DirectionResult& r) {
 }
 
 void run(const SolveOptions& o) {
+  const double pressure = check_output_options(o);
   const auto directions = parse_directions(o.dirs, o.dirs_file);
   if (directions.empty()) throw InputError("solve: give at least one direction with --dir X,Y,Z or --dirs FILE");
   const Geometry geometry = load_geometry(o.model);
   const Solver solver(geometry, solver_settings(geometry.spec, o.rays));
   for (const auto& w : geometry.warnings) std::cerr << "facetray: warning: " << w << "\n";
   nlohmann::json results = nlohmann::json::array();
+  std::vector<BasiliskEntry> entries;
   for (const auto& d : directions) {
     const DirectionResult r = solver.solve(d);
+    if (!o.format.empty()) entries.push_back({r.dir, pressure * r.srp.force, pressure * r.srp.torque});
     if (!r.tolerance_met)
       std::cerr << "facetray: warning: the tolerance is not met at the finest pixel allowed (R/4096 or the memory "
                    "budget); the error reported is the estimate reached\n";
@@ -71,6 +93,20 @@ void run(const SolveOptions& o) {
     }
   }
   if (o.json) std::cout << nlohmann::json{{"results", results}}.dump(2) << "\n";
+  if (o.format.empty()) return;
+  const Eigen::Vector3d& ref = geometry.spec.reference_point;
+  write_basilisk_xml(o.out, entries,
+                     {{"generator", std::string("facetray ") + FACETRAY_VERSION + " solve, format basilisk-xml"},
+                      {"model_name", geometry.spec.name},
+                      {"model_hash", model_hash(geometry.spec, solver.settings())},
+                      {"solar_flux_1au_W_m2", text::shortest(o.solar_flux)},
+                      {"pressure_1au_Pa", text::shortest(pressure)},
+                      {"torque_about_m", text::shortest(ref.x()) + " " + text::shortest(ref.y()) + " " +
+                                             text::shortest(ref.z())},
+                      {"units", "sHat_B unit vector toward the Sun (body frame); force_B N; torque_B N m; at 1 AU"}});
+  if (!o.json)
+    std::cout << "wrote " << o.out << ": basilisk-xml, " << entries.size() << " directions, at 1 AU with solar flux "
+              << text::shortest(o.solar_flux) << " W/m^2\n";
 }
 
 const Command solve_command("solve", "Ray-trace SRP and drag forces and torques for body-frame directions",
@@ -80,8 +116,16 @@ const Command solve_command("solve", "Ray-trace SRP and drag forces and torques 
   sub.add_option("--dir", o->dirs, "Direction X,Y,Z toward the Sun / along v_rel (body frame; repeatable)");
   sub.add_option("--dirs", o->dirs_file, "File with one X,Y,Z direction per line");
   sub.add_flag("--json", o->json, "Print JSON {\"results\": [...]}");
+  sub.add_option("--format", o->format, "Also write the results as: basilisk-xml (needs --out)");
+  sub.add_option("--out", o->out, "Output file of --format (written atomically: temp file, then rename)");
+  CLI::Option* flux = sub.add_option("--solar-flux", o->solar_flux,
+                                     "Solar flux at 1 AU, W/m^2 (basilisk-xml: force = flux / c * force/P)")
+                          ->capture_default_str();
   add_ray_options(sub, o->rays);
-  sub.callback([o] { run(*o); });
+  sub.callback([o, flux] {
+    o->solar_flux_given = flux->count() > 0;
+    run(*o);
+  });
 });
 
 }  // namespace

@@ -30,8 +30,11 @@ if(FACETRAY_PYTEST_MISSING)
   message(STATUS "facetray Python tests: skipped (pytest or numpy not importable by ${Python3_EXECUTABLE})")
   return()
 endif()
+# The export-format tests in the same folder are their own CTest tests (tests/extra.cmake): not run twice here.
 add_test(NAME python_facetray
   COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python
+          --ignore=${PROJECT_SOURCE_DIR}/tests/python/test_basilisk_export.py
+          --ignore=${PROJECT_SOURCE_DIR}/tests/python/test_netcdf_export.py
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set(FACETRAY_PYTEST_ENV "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FACETRAY_EXE=$<TARGET_FILE:facetray>;FACETRAY_TEST_DATA=${PROJECT_SOURCE_DIR}/tests/data")
 if(FACETRAY_SANITIZE)

@@ -15,6 +15,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin
   pybind11-dev python3-pybind11 python3-dev python3-numpy python3-pytest python3-matplotlib
+  libnetcdf-dev python3-xarray python3-netcdf4
 )
 
 missing=()

@@ -29,3 +29,30 @@ if(TARGET test_cli AND MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
 elseif(TARGET test_cli)
   message(STATUS "facetray: no MPI: the mpirun tests are not built (the refusal without MPI is tested instead)")
 endif()
+
+# The export formats read back by their consumers' readers: Basilisk's XML through xml.etree (standard library),
+# NetCDF through xarray + netCDF4. Only the CLI is needed, not the Python module; the interpreter is the one with
+# Debian's numpy and xarray. A missing xarray marks the NetCDF test skipped (CI installs it: scripts/setup.sh).
+if(TARGET facetray)
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest"
+                    RESULT_VARIABLE FACETRAY_EXPORT_PYTEST_MISSING OUTPUT_QUIET ERROR_QUIET)
+  endif()
+  if(NOT Python3_Interpreter_FOUND OR FACETRAY_EXPORT_PYTEST_MISSING)
+    message(STATUS "facetray export-format tests: skipped (pytest not importable by ${Python3_EXECUTABLE})")
+  else()
+    foreach(name basilisk_export netcdf_export)
+      add_test(NAME python_${name}
+        COMMAND ${Python3_EXECUTABLE} -m pytest -q -rs -p no:cacheprovider
+                ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${name}.py
+        WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+      set_tests_properties(python_${name} PROPERTIES TIMEOUT 600 LABELS python ENVIRONMENT
+        "FACETRAY_EXE=$<TARGET_FILE:facetray>;FACETRAY_TEST_DATA=${FACETRAY_TEST_DATA};FACETRAY_NETCDF=$<BOOL:${FACETRAY_HAS_NETCDF}>")
+    endforeach()
+    set_tests_properties(python_netcdf_export PROPERTIES SKIP_REGULAR_EXPRESSION "xarray/netCDF4 not importable")
+  endif()
+endif()

@@ -67,13 +67,41 @@ if(NOT FACETRAY_RUNTIME_ONLY)
   find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
 
   # --- geometry: model files, mesh import, checks, Embree scene, sample spacecraft
+  # STEP/IGES through OpenCASCADE is optional: without it such meshes are refused clearly (docs/step-iges.md).
+  option(FACETRAY_WITH_OCCT "Read STEP and IGES through OpenCASCADE when it is found" ON)
+  set(FACETRAY_OCCT OFF)
+  if(FACETRAY_WITH_OCCT)
+    # OpenCASCADE's config appends RelWithDebInfo compile definitions to this folder; keep them out of ours.
+    get_directory_property(_facetray_defs COMPILE_DEFINITIONS)
+    find_package(OpenCASCADE CONFIG QUIET COMPONENTS FoundationClasses ModelingData ModelingAlgorithms
+                 Visualization ApplicationFramework DataExchange)
+    set_directory_properties(PROPERTIES COMPILE_DEFINITIONS "${_facetray_defs}")
+    if(OpenCASCADE_FOUND AND TARGET TKXDESTEP AND TARGET TKXDEIGES AND TARGET TKMesh)
+      set(FACETRAY_OCCT ON)
+    endif()
+  endif()
+  # The toolkits the import uses, PRIVATE to facetray_geometry (the tests add TKPrim for their primitives).
+  set(FACETRAY_OCCT_LIBS TKXDESTEP TKXDEIGES TKXCAF TKLCAF TKCAF TKMesh TKBRep TKTopAlgo TKG3d TKMath TKernel
+      TKGeomBase TKGeomAlgo TKSTEP TKIGES TKXSBase)
   file(GLOB FACETRAY_GEOMETRY_SOURCES CONFIGURE_DEPENDS geometry/*.cpp)
+  if(FACETRAY_OCCT)
+    list(REMOVE_ITEM FACETRAY_GEOMETRY_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/geometry/cad_import_none.cpp)
+    message(STATUS "facetray: STEP/IGES import on (OpenCASCADE ${OpenCASCADE_VERSION})")
+  else()
+    list(REMOVE_ITEM FACETRAY_GEOMETRY_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/geometry/cad_import_occt.cpp)
+    message(STATUS "facetray: OpenCASCADE off or not found: STEP/IGES meshes are refused")
+  endif()
   add_library(facetray_geometry ${FACETRAY_GEOMETRY_SOURCES})
   target_include_directories(facetray_geometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                              PRIVATE ${TINYGLTF_INCLUDE_DIR} ${draco_INCLUDE_DIRS})
   target_link_libraries(facetray_geometry
     PUBLIC facetray_runtime Eigen3::Eigen embree
     PRIVATE assimp::assimp tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json draco::draco)
+  if(FACETRAY_OCCT)
+    # SYSTEM: OpenCASCADE's headers use std::iterator, deprecated in C++17.
+    target_include_directories(facetray_geometry SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+    target_link_libraries(facetray_geometry PRIVATE ${FACETRAY_OCCT_LIBS})
+  endif()
 
   # --- solver: rays, facet physics, per-direction sums, parallel table builder
   file(GLOB FACETRAY_SOLVER_SOURCES CONFIGURE_DEPENDS solver/*.cpp)

@@ -47,6 +47,31 @@ Survey survey(const Geometry& g, bool rays) {
   return s;
 }
 
+// STEP/IGES components: the file's unit, the tessellation and each part's triangles and material.
+nlohmann::json cad_json(const CadReport& cad, double unit_scale) {
+  nlohmann::json parts = nlohmann::json::array();
+  for (const CadPart& p : cad.parts)
+    parts.push_back({{"name", p.name},
+                     {"colour", p.colour.empty() ? nlohmann::json() : nlohmann::json(p.colour)},
+                     {"triangles", p.kept_triangles},
+                     {"material", p.material},
+                     {"brep_area", p.brep_area},
+                     {"mesh_area", p.mesh_area}});
+  return {{"format", cad.format},
+          {"file_unit", cad.file_unit.empty() ? nlohmann::json() : nlohmann::json(cad.file_unit)},
+          {"file_unit_scale", cad.file_unit_scale > 0.0 ? nlohmann::json(cad.file_unit_scale) : nlohmann::json()},
+          {"model_units", cad.model_units},
+          {"tessellation", {{"linear", cad.linear / unit_scale}, {"angular", cad.angular}}},
+          {"tessellation_area", cad.tessellation_area},
+          {"parts", parts}};
+}
+
+bool has_cad(const Geometry& g) {
+  for (const auto& c : g.components)
+    if (c.cad) return true;
+  return false;
+}
+
 nlohmann::json inspect_json(const Geometry& g, const Survey& sv) {
   const Eigen::AlignedBox3d box = g.bbox();
   nlohmann::json components = nlohmann::json::array();
@@ -68,37 +93,63 @@ nlohmann::json inspect_json(const Geometry& g, const Survey& sv) {
                           {"coincident_pairs_back_to_back", sv.coincident.components[i].opposed_pairs},
                           {"coincident_area", sv.coincident.components[i].coincident_area},
                           {"deepest_stack", sv.stacks.component_deepest[i]}});
+    if (c.cad) components.back()["cad"] = cad_json(*c.cad, g.spec.unit_scale);
   }
-  return {{"name", g.spec.name},
-          {"file", g.spec.file.string()},
-          {"units", g.spec.units},
-          {"unit_scale", g.spec.unit_scale},
-          {"triangles", g.size()},
-          {"vertices", g.vertices.size()},
-          {"area", g.total_area()},
-          {"bbox", nlohmann::json::array({vec_json(box.min()), vec_json(box.max())})},
-          {"bbox_diagonal", box.diagonal().norm()},
-          {"reference_point", vec_json(g.spec.reference_point)},
-          {"components", components},
-          {"materials", count_materials(g, false)},
-          {"back_materials", count_materials(g, true)},
-          {"degenerate_dropped", g.degenerate_dropped},
-          {"open_edges", g.open_edges},
-          {"nonmanifold_edges", g.nonmanifold_edges},
-          {"orientation", g.orientation},
-          {"two_sided_triangles", two_sided_count(g, 0, static_cast<uint32_t>(g.size()))},
-          {"coincident_pairs", sv.coincident.pairs},
-          {"stack_survey",
-           {{"directions", 26}, {"pixel", sv.stacks.pixel}, {"rays", sv.stacks.rays},
-            {"deepest_stack", sv.stacks.deepest}, {"deepest_dir", vec_json(sv.stacks.deepest_dir)}}},
-          {"units_warning", g.units_warning.empty() ? nlohmann::json() : nlohmann::json(g.units_warning)},
-          {"warnings", g.warnings}};
+  nlohmann::json out = {
+      {"name", g.spec.name},
+      {"file", g.spec.file.string()},
+      {"units", g.spec.units},
+      {"unit_scale", g.spec.unit_scale},
+      {"triangles", g.size()},
+      {"vertices", g.vertices.size()},
+      {"area", g.total_area()},
+      {"bbox", nlohmann::json::array({vec_json(box.min()), vec_json(box.max())})},
+      {"bbox_diagonal", box.diagonal().norm()},
+      {"reference_point", vec_json(g.spec.reference_point)},
+      {"components", components},
+      {"materials", count_materials(g, false)},
+      {"back_materials", count_materials(g, true)},
+      {"degenerate_dropped", g.degenerate_dropped},
+      {"open_edges", g.open_edges},
+      {"nonmanifold_edges", g.nonmanifold_edges},
+      {"orientation", g.orientation},
+      {"two_sided_triangles", two_sided_count(g, 0, static_cast<uint32_t>(g.size()))},
+      {"coincident_pairs", sv.coincident.pairs},
+      {"stack_survey",
+       {{"directions", 26}, {"pixel", sv.stacks.pixel}, {"rays", sv.stacks.rays},
+        {"deepest_stack", sv.stacks.deepest}, {"deepest_dir", vec_json(sv.stacks.deepest_dir)}}},
+      {"units_warning", g.units_warning.empty() ? nlohmann::json() : nlohmann::json(g.units_warning)},
+      {"warnings", g.warnings}};
+  if (has_cad(g)) out["tessellation_area"] = g.tessellation_area;  // only with STEP/IGES components
+  return out;
 }
 
 std::string vec_text(const Eigen::Vector3d& v) {
   std::ostringstream s;
   s << std::setprecision(6) << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
   return s.str();
+}
+
+// "STEP length unit: mm, converted to the model's m", the deflections, then one line per part.
+void print_cad(const Geometry& g) {
+  std::cout << "\n";
+  for (const ComponentInfo& c : g.components) {
+    if (!c.cad) continue;
+    const CadReport& k = *c.cad;
+    std::cout << "cad         " << c.name << ": " << k.format << " length unit: "
+              << (k.file_unit.empty() ? "unknown" : k.file_unit) << ", converted to the model's " << k.model_units
+              << "; tessellation linear " << k.linear / g.spec.unit_scale << " " << g.spec.units << ", angular "
+              << k.angular << " rad; area change " << k.tessellation_area << " m^2\n";
+  }
+  std::cout << "cad parts   " << std::left << std::setw(20) << "component" << std::setw(24) << "part"
+            << std::setw(9) << "colour" << std::right << std::setw(10) << "triangles" << "  material\n";
+  for (const ComponentInfo& c : g.components) {
+    if (!c.cad) continue;
+    for (const CadPart& p : c.cad->parts)
+      std::cout << "            " << std::left << std::setw(20) << c.name << std::setw(24) << p.name << std::setw(9)
+                << (p.colour.empty() ? "-" : p.colour) << std::right << std::setw(10) << p.kept_triangles << "  "
+                << p.material << "\n";
+  }
 }
 
 void print_text(const Geometry& g, const Survey& sv) {
@@ -131,6 +182,7 @@ void print_text(const Geometry& g, const Survey& sv) {
               << sv.stacks.component_deepest[i] << "  " << c.orientation << " (" << c.open_edges << " / "
               << c.nonmanifold_edges << ")\n";
   }
+  if (has_cad(g)) print_cad(g);
   std::cout << "\nmaterials   " << std::left << std::setw(20) << "name" << std::right << std::setw(10)
             << "triangles" << "\n";
   for (const auto& [name, n] : count_materials(g, false))

@@ -53,7 +53,8 @@ nlohmann::json result_json(const DirectionResult& r) {
            {{"srp_force", r.err_srp_force},
             {"srp_torque", r.err_srp_torque},
             {"drag_force", r.err_drag_force},
-            {"drag_torque", r.err_drag_torque}}}};
+            {"drag_torque", r.err_drag_torque},
+            {"tessellation_area", r.tessellation_area}}}};  // m^2, STEP/IGES (docs/step-iges.md); 0 otherwise
 }
 
 void print_text(const DirectionResult& r) {

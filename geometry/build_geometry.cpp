@@ -3,11 +3,15 @@
 #include <malloc.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
+#include <optional>
 #include <set>
 
+#include "geometry/cad_import.hpp"
 #include "geometry/error.hpp"
 #include "geometry/geometry.hpp"
+#include "geometry/material_match.hpp"
 #include "geometry/mesh.hpp"
 #include "geometry/mesh_checks.hpp"
 
@@ -68,33 +72,52 @@ struct Part {
   std::vector<uint16_t> front;
   checks::SurfaceCheck check;
   uint64_t dropped = 0;
+  std::optional<CadReport> cad;  // STEP/IGES: what the import did, with kept triangles per part
 };
 
+// STEP/IGES through OpenCASCADE with the component's deflections; every other format through read_mesh.
+RawMesh read_component_mesh(const ModelSpec& spec, const ComponentSpec& c, std::optional<CadReport>& cad) {
+  if (!is_cad_mesh(c.mesh)) return read_mesh(c.mesh);
+  const CadTessellation tess{c.tessellation_linear.value_or(0.0), c.tessellation_angular.value_or(0.0)};
+  cad.emplace();
+  return read_cad(c.mesh, tess, spec.unit_scale, spec.units, &*cad);
+}
+
 Part make_part(const ModelSpec& spec, const ComponentSpec& c, std::vector<std::string>& warnings) {
-  RawMesh raw = read_mesh(c.mesh);
+  Part part;
+  RawMesh raw = read_component_mesh(spec, c, part.cad);
   for (auto& w : raw.warnings) warnings.push_back(std::move(w));
 
-  // Materials: mesh material name -> model material via material_map, else the component default.
+  // Materials: mesh material name (or STEP/IGES colour, or a glob) -> model material via material_map, else
+  // the component default (geometry/material_match.hpp has the order).
   const uint16_t fallback = material_id(spec, c, c.material, "material");
   std::vector<uint16_t> slot_material(raw.material_names.size(), fallback);
   std::vector<std::string> unmapped;
   std::set<std::string> used_keys;
+  const std::vector<std::string> keys = ordered_material_keys(c);
   for (size_t s = 0; s < raw.material_names.size(); ++s) {
     const std::string& name = raw.material_names[s];
-    auto it = c.material_map.find(name);
-    if (it != c.material_map.end()) {
-      slot_material[s] = material_id(spec, c, it->second, "material_map['" + name + "'] ->");
-      used_keys.insert(name);
+    const std::string colour = s < raw.material_colours.size() ? raw.material_colours[s] : "";
+    if (const std::string* key = match_material_key(keys, name, colour)) {
+      slot_material[s] = material_id(spec, c, c.material_map.at(*key), "material_map['" + *key + "'] ->");
+      used_keys.insert(*key);
     } else if (!c.material_map.empty()) {
-      unmapped.push_back(name.empty() ? "(no material)" : name);
+      std::string label = name.empty() ? "(no material)" : name;
+      if (!colour.empty()) label += " " + colour;
+      if (std::find(unmapped.begin(), unmapped.end(), label) == unmapped.end()) unmapped.push_back(label);
     }
   }
+  if (part.cad)
+    for (size_t s = 0; s < part.cad->parts.size() && s < slot_material.size(); ++s)
+      part.cad->parts[s].material = spec.materials[slot_material[s]].name;
   if (!unmapped.empty())
     warnings.push_back(located(spec.file.string(), c.line,
                                "component '" + c.name + "': mesh material(s) " + join(unmapped) +
                                    " not in material_map; they get the default '" + c.material + "'"));
   std::vector<std::string> mesh_names(raw.material_names.begin(), raw.material_names.end());
-  for (const auto& [key, value] : c.material_map) {
+  for (const auto& colour : raw.material_colours)
+    if (!colour.empty()) mesh_names.push_back(colour);
+  for (const auto& key : keys) {
     if (used_keys.count(key)) continue;
     std::string msg = "component '" + c.name + "': material_map key '" + key + "' matches no material of " +
                       c.mesh.filename().string();
@@ -105,7 +128,6 @@ Part make_part(const ModelSpec& spec, const ComponentSpec& c, std::vector<std::s
 
   // Place in the body frame: v' = R * (unit_scale * v) + translate (translate is already in metres).
   const Eigen::Matrix3d rot = euler_xyz_deg(c.rotate_deg);
-  Part part;
   std::vector<Eigen::Vector3d> placed = std::move(raw.vertices);  // transformed in place: no second copy
   Eigen::AlignedBox3d box;
   for (auto& p : placed) {
@@ -136,6 +158,8 @@ Part make_part(const ModelSpec& spec, const ComponentSpec& c, std::vector<std::s
     }
     part.triangles.push_back(local);
     part.front.push_back(slot_material[raw.triangle_material[t]]);
+    if (part.cad && size_t(raw.triangle_material[t]) < part.cad->parts.size())
+      ++part.cad->parts[raw.triangle_material[t]].kept_triangles;
   }
   if (part.triangles.empty())
     throw InputError(located(spec.file.string(), c.line,
@@ -228,6 +252,8 @@ Geometry build_geometry(const ModelSpec& spec) {
     info.degenerate_dropped = part.dropped;
     info.open_edges = part.check.open_edges;
     info.nonmanifold_edges = part.check.nonmanifold_edges;
+    if (part.cad) g.tessellation_area += part.cad->tessellation_area;
+    info.cad = std::move(part.cad);
     g.component_first.push_back(info.first_triangle);
     g.component_back.push_back(c.back_material ? int32_t(back) : -1);
 

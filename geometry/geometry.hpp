@@ -5,9 +5,11 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "geometry/cad_import.hpp"
 #include "geometry/model.hpp"
 
 namespace facetray {
@@ -21,6 +23,7 @@ struct ComponentInfo {
   uint64_t degenerate_dropped = 0;
   uint64_t open_edges = 0;
   uint64_t nonmanifold_edges = 0;
+  std::optional<CadReport> cad;  // STEP/IGES components: file unit, tessellation, parts (docs/step-iges.md)
 };
 
 // Structure-of-arrays facet data; triangle i is Embree primitive i, so hit -> facet is O(1).
@@ -42,6 +45,7 @@ struct Geometry {
   uint64_t nonmanifold_edges = 0;
   std::string orientation;                          // "outward" | "inward" | "mixed" | "open"
   std::string units_warning;                        // "" when the size looks plausible
+  double tessellation_area = 0.0;                   // m^2, STEP/IGES: sum of |B-rep - triangle area| per face
   std::vector<std::string> warnings;
 
   size_t size() const { return triangles.size(); }

@@ -15,6 +15,7 @@
 #include <sstream>
 #include <vector>
 
+#include "geometry/cad_import.hpp"
 #include "geometry/error.hpp"
 #include "geometry/gltf_draco.hpp"
 #include "geometry/mesh.hpp"
@@ -231,6 +232,12 @@ RawMesh read_mesh(const std::filesystem::path& path) {
     head.resize(static_cast<size_t>(in.gcount()));
     check_ply_header(head, std::filesystem::file_size(path, ec), path);
   }
+  // STEP and IGES are B-reps: OpenCASCADE reads and tessellates them (default deflections, metres).
+  if (is_cad_mesh(path)) {
+    RawMesh cad = read_cad(path, CadTessellation{}, 1.0, "m", nullptr);
+    validate(path, cad);
+    return cad;
+  }
   // OBJ, the common case for large meshes, bypasses assimp: its importer peaks near 1 kB per triangle.
   RawMesh mesh = lower_extension(path) == ".obj"    ? detail::read_obj(path)
                  : detail::gltf_uses_draco(path) ? detail::read_gltf_tinygltf(path)
@@ -241,6 +248,7 @@ RawMesh read_mesh(const std::filesystem::path& path) {
 
 RawMesh read_mesh_bytes(const std::string& bytes, const std::filesystem::path& name) {
   if (bytes.empty()) fail(name, "empty mesh: the file is empty");
+  if (is_cad_mesh(name)) fail(name, "STEP and IGES files are read from a file path only, not from memory");
   const std::string ext = lower_extension(name);
   const bool glb = ext == ".glb";
   if (glb) detail::check_glb(bytes, bytes.size(), name);

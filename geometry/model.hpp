@@ -28,7 +28,10 @@ struct ComponentSpec {
   std::filesystem::path mesh;                         // absolute, resolved against the model file's folder
   std::string material;                               // default front material
   std::optional<std::string> back_material;           // material seen from behind (thin panels); default = front
-  std::map<std::string, std::string> material_map;    // mesh material name -> model material name
+  std::map<std::string, std::string> material_map;    // mesh material name, colour or glob -> model material
+  std::vector<std::string> material_keys;             // material_map keys in file order (glob precedence)
+  std::optional<double> tessellation_linear;          // STEP/IGES chord deflection, metres (model units on load)
+  std::optional<double> tessellation_angular;         // STEP/IGES angular deflection, radians in (0, pi)
   Eigen::Vector3d translate = Eigen::Vector3d::Zero();  // model units (converted to m on load)
   Eigen::Vector3d rotate_deg = Eigen::Vector3d::Zero(); // XYZ Euler angles, applied before translate
   int line = 0;                                       // line in the model file, for messages

@@ -5,7 +5,9 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <tuple>
 
+#include "geometry/cad_import.hpp"
 #include "geometry/error.hpp"
 #include "geometry/model.hpp"
 #include "geometry/model_toml.hpp"
@@ -44,7 +46,8 @@ const std::vector<std::string> kTopKeys = {"name", "description", "units", "refe
 const std::vector<std::string> kMaterialKeys = {"specular", "diffuse", "drag_cd", "accommodation",
                                                 "wall_temperature", "sigma_n", "sigma_t"};
 const std::vector<std::string> kComponentKeys = {"name", "mesh", "material", "back_material",
-                                                 "materials", "translate", "rotate_deg"};
+                                                 "materials", "translate", "rotate_deg", "tessellation"};
+const std::vector<std::string> kTessellationKeys = {"linear", "angular"};
 const std::vector<std::string> kDragKeys = {"model", "speed_ratio", "temperature", "velocity", "molar_mass"};
 const std::vector<std::string> kDragModels = {"flat_plate", "newton", "sentman", "schaaf_chambre", "cook"};
 const std::vector<std::string> kRayKeys = {"pixel", "tolerance", "max_depth", "method"};
@@ -119,6 +122,23 @@ fs::path resolve_mesh(const TomlTable& t, const fs::path& model_dir) {
   return p;
 }
 
+// `tessellation = { linear, angular }`: STEP/IGES deflections, linear in model units (stored in metres).
+void read_tessellation(const TomlTable& t, ComponentSpec& c, double unit_scale) {
+  const toml::table* tt = t.table("tessellation");
+  if (!tt) return;
+  if (!is_cad_mesh(c.mesh))
+    t.fail("tessellation", "applies to STEP and IGES meshes only (.step, .stp, .iges, .igs), not to '" +
+                               c.mesh.filename().string() + "'");
+  const TomlTable tess(*tt, t.file(), "the tessellation of " + t.where());
+  tess.reject_unknown(kTessellationKeys);
+  if (auto linear = tess.positive("linear")) c.tessellation_linear = *linear * unit_scale;
+  if (auto angular = tess.number("angular")) {
+    if (!(*angular > 0.0 && *angular < M_PI))
+      tess.fail("angular", "is in radians and must be in (0, pi), got " + format_number(*angular));
+    c.tessellation_angular = *angular;
+  }
+}
+
 ComponentSpec read_component(const toml::table& raw, size_t index, ModelSpec& spec, const fs::path& model_dir,
                              const std::string& file) {
   // Name the component in messages as soon as its name is known to be a string; its number otherwise.
@@ -141,13 +161,19 @@ ComponentSpec read_component(const toml::table& raw, size_t index, ModelSpec& sp
   }
   if (const toml::table* map = t.table("materials")) {
     const TomlTable mt(*map, file, "the materials map of [[components]] '" + c.name + "'");
+    std::vector<std::tuple<int, int, std::string>> order;  // toml++ sorts keys; globs go by file position
     for (auto&& [k, v] : *map) {
       const std::string mesh_name(k.str());
       const std::string target = *mt.string(mesh_name);  // value must be a string naming a model material
       check_material_ref(spec, mt, mesh_name, static_cast<int>(k.source().begin.line), target);
       c.material_map[mesh_name] = target;
+      order.emplace_back(static_cast<int>(k.source().begin.line), static_cast<int>(k.source().begin.column),
+                         mesh_name);
     }
+    std::stable_sort(order.begin(), order.end());
+    for (auto& [line, column, key] : order) c.material_keys.push_back(std::move(key));
   }
+  read_tessellation(t, c, spec.unit_scale);
   c.translate = t.vec3("translate").value_or(Eigen::Vector3d::Zero()) * spec.unit_scale;
   c.rotate_deg = t.vec3("rotate_deg").value_or(Eigen::Vector3d::Zero());
   return c;

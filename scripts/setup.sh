@@ -14,6 +14,8 @@ packages=(
   libtinygltf-dev libdraco-dev libpng-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin
+  libocct-data-exchange-dev libocct-modeling-algorithms-dev libocct-modeling-data-dev libocct-foundation-dev
+  libocct-ocaf-dev libocct-visualization-dev
   pybind11-dev python3-pybind11 python3-dev python3-numpy python3-pytest python3-matplotlib
   libnetcdf-dev python3-xarray python3-netcdf4
 )

@@ -89,6 +89,25 @@ double Solver::finest_pixel(double R, int k) const {
   return 2.0 * (R * (1.0 + 1e-6) + 1e-9) / std::max(1.0, n - 1.0);
 }
 
+// STEP/IGES: the triangles' area differs from the B-rep's by up to tessellation_area (m^2). Per unit area no SRP
+// facet law exceeds 1 + rho_s + 2 rho_d / 3 and no flat-plate drag law C_D, so the force may be off by that much
+// more; the torque by that times the farthest point's lever arm. The pixels cannot shrink it: added after the
+// tolerance search, so tolerance_met speaks of the rays alone.
+void Solver::add_tessellation_error(DirectionResult& r) const {
+  double srp = 0.0, drag = 0.0;
+  for (const auto& m : geometry_.spec.materials) {
+    srp = std::max(srp, 1.0 + m.specular + 2.0 * m.diffuse / 3.0);
+    drag = std::max(drag, m.drag_cd);
+  }
+  const double area = geometry_.tessellation_area;
+  const double arm = (scene_->centre() - geometry_.spec.reference_point).norm() + scene_->radius();
+  r.tessellation_area = area;
+  r.err_srp_force += srp * area;
+  r.err_srp_torque += srp * area * arm;
+  r.err_drag_force += drag * area;
+  r.err_drag_torque += drag * area * arm;
+}
+
 double Solver::expected_cost(const Eigen::Vector3d& dir) const { return (*drag_->facing)(dir.normalized()); }
 
 DirectionResult Solver::solve(const Eigen::Vector3d& dir_in) const {
@@ -184,6 +203,7 @@ DirectionResult Solver::solve(const Eigen::Vector3d& dir_in) const {
   r.err_srp_torque = kErrorSigmas * std::sqrt(pass.var_srp_torque);
   r.err_drag_force = kErrorSigmas * std::sqrt(pass.var_drag_force);
   r.err_drag_torque = kErrorSigmas * std::sqrt(pass.var_drag_torque);
+  if (geometry_.tessellation_area > 0.0) add_tessellation_error(r);
   if (settings_.basis) {
     r.basis.resize(materials.size());
     for (size_t m = 0; m < materials.size(); ++m) {

@@ -61,6 +61,8 @@ struct DirectionResult {
                                                   // (R/4096 or the memory budget) still estimates more error
   double err_srp_force = 0.0, err_srp_torque = 0.0;    // estimated absolute error (m^2, m^3)
   double err_drag_force = 0.0, err_drag_torque = 0.0;
+  double tessellation_area = 0.0;                 // m^2, STEP/IGES: Geometry::tessellation_area, whose force
+                                                  // bound is included in the err_* above (docs/step-iges.md)
   std::vector<MaterialBasis> basis;               // per material, when SolverSettings::basis
 };
 
@@ -104,6 +106,7 @@ class Solver {
 
  private:
   double finest_pixel(double radius, int k) const;  // the smallest pixel max_pass_bytes allows
+  void add_tessellation_error(DirectionResult& r) const;  // STEP/IGES area change (solver.cpp)
   const Geometry& geometry_;
   SolverSettings settings_;
   std::unique_ptr<Scene> scene_;

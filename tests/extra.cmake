@@ -56,3 +56,15 @@ if(TARGET facetray)
     set_tests_properties(python_netcdf_export PROPERTIES SKIP_REGULAR_EXPRESSION "xarray/netCDF4 not importable")
   endif()
 endif()
+
+# STEP/IGES: the import tests write their files with OpenCASCADE, so the suites that hold them link it too; without
+# it they build the refusal test instead (FACETRAY_TEST_OCCT unset).
+if(FACETRAY_OCCT)
+  foreach(suite test_geometry test_solver test_cli)
+    if(TARGET ${suite})
+      target_compile_definitions(${suite} PRIVATE FACETRAY_TEST_OCCT=1)
+      target_include_directories(${suite} SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+      target_link_libraries(${suite} PRIVATE ${FACETRAY_OCCT_LIBS} TKPrim TKBO)
+    endif()
+  endforeach()
+endif()

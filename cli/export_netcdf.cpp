@@ -19,7 +19,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// One NetCDF variable: a scalar channel (dims el, az) or an x/y/z channel triple (dims el, az, xyz).
+// One NetCDF variable: a scalar channel (dims az, el) or an x/y/z channel triple (dims az, el, xyz).
 struct Quantity {
   std::string base;                  // channel name without the axis ("srp.force", "lit_area")
   std::vector<std::string> channels;  // 1 or 3 table channels
@@ -177,14 +177,14 @@ void write_netcdf(const TableData& t, const std::filesystem::path& path, const s
   int old_fill = 0;
   ds.check(nc_set_fill(id, NC_NOFILL, &old_fill), "set fill");  // every value is written below
 
-  // Outermost first, el-major like TableData (row j = el, azimuth fastest): a scalar channel's plane is the
-  // variable's bytes as they are. Further axes (articulation joints) go in front of el.
+  // (az, el[, xyz]) as the format's contract names them (docs/netcdf.md): the el-major table planes are transposed
+  // on writing. Further axes (articulation joints) will go in front of az.
   int d_el = 0, d_az = 0, d_xyz = 0;
-  ds.check(nc_def_dim(id, "el", static_cast<size_t>(g.n_el()), &d_el), "dimension el");
   ds.check(nc_def_dim(id, "az", static_cast<size_t>(g.n_az()), &d_az), "dimension az");
+  ds.check(nc_def_dim(id, "el", static_cast<size_t>(g.n_el()), &d_el), "dimension el");
   ds.check(nc_def_dim(id, "xyz", 3, &d_xyz), "dimension xyz");
-  const int dims_scalar[2] = {d_el, d_az};
-  const int dims_vector[3] = {d_el, d_az, d_xyz};
+  const int dims_scalar[2] = {d_az, d_el};
+  const int dims_vector[3] = {d_az, d_el, d_xyz};
 
   int v_el = 0, v_az = 0, v_xyz = 0, v_dir = 0;
   ds.check(nc_def_var(id, "el", NC_DOUBLE, 1, &d_el, &v_el), "variable el");
@@ -251,8 +251,7 @@ void write_netcdf(const TableData& t, const std::filesystem::path& path, const s
            "reference_point (m, body frame), lit_area in m2. SRP is per P = Phi / c, drag per q = rho v^2 / 2.");
   put_text(ds, NC_GLOBAL, "conventions_note",
            "dir = (cos el cos az, cos el sin az, sin el) in the body frame, az = atan2(y, x), el = asin(z); dir "
-           "points toward the Sun (SRP) or along the velocity relative to the air (drag). Dimensions (el, az, xyz), "
-           "el-major as the table stores them.");
+           "points toward the Sun (SRP) or along the velocity relative to the air (drag). Dimensions (az, el, xyz).");
   for (const auto& [key, value] : t.metadata) {
     std::string attr = cf_name(key, "meta_");
     if (reserved.count(attr)) attr = "meta_" + attr;
@@ -267,24 +266,25 @@ void write_netcdf(const TableData& t, const std::filesystem::path& path, const s
   ds.check(nc_put_var_double(id, v_az, az.data()), "write az");
   const char* components[3] = {"x", "y", "z"};
   ds.check(nc_put_var_string(id, v_xyz, components), "write xyz");
+  // Node (i, j) sits at (i n_el + j) in (az, el) order.
+  const size_t n_el = static_cast<size_t>(g.n_el());
+  auto at = [&](int i, int j) { return static_cast<size_t>(i) * n_el + static_cast<size_t>(j); };
   std::vector<double> dir(g.size() * 3);
   for (int j = 0; j < g.n_el(); ++j)
     for (int i = 0; i < g.n_az(); ++i) {
       const Eigen::Vector3d d = g.direction(i, j);
-      for (int a = 0; a < 3; ++a) dir[g.index(i, j) * 3 + a] = d[a];
+      for (int a = 0; a < 3; ++a) dir[at(i, j) * 3 + a] = d[a];
     }
   ds.check(nc_put_var_double(id, v_dir, dir.data()), "write dir");
 
   std::vector<float> buffer(g.size() * 3);
   for (size_t n = 0; n < qs.size(); ++n) {
     const Quantity& q = qs[n];
-    if (q.channels.size() == 1) {
-      ds.check(nc_put_var_float(id, vars[n], t.find(q.channels[0])), "write " + q.var);
-      continue;
-    }
-    for (int a = 0; a < 3; ++a) {
+    const size_t width = q.channels.size();  // 1 (scalar) or 3 (x, y, z together per node)
+    for (size_t a = 0; a < width; ++a) {
       const float* plane = t.find(q.channels[a]);
-      for (size_t k = 0; k < g.size(); ++k) buffer[k * 3 + a] = plane[k];  // node-major, x y z together
+      for (int j = 0; j < g.n_el(); ++j)
+        for (int i = 0; i < g.n_az(); ++i) buffer[at(i, j) * width + a] = plane[g.index(i, j)];
     }
     ds.check(nc_put_var_float(id, vars[n], buffer.data()), "write " + q.var);
   }

@@ -12,7 +12,7 @@ namespace facetray::cli {
 bool netcdf_available();
 
 // Writes `table` atomically (a temp file in the same folder, nc_close, then rename; the temp file is removed on
-// any error): dimensions el, az, xyz; one variable per channel or x/y/z channel triple, in the table's units per
+// any error): dimensions az, el, xyz; one variable per channel or x/y/z channel triple, in the table's units per
 // unit pressure; global attributes for the metadata. `history` is recorded in the `history` attribute.
 // InputError naming the file on any failure, or when NetCDF support is not built in.
 void write_netcdf(const TableData& table, const std::filesystem::path& path, const std::string& history);

@@ -100,7 +100,7 @@ def test_layout_and_channels_equal_the_table(table, exported, tmp_path):
         np.testing.assert_array_equal(ds.az.values, np.arange(-180, 181, 30.0))
         np.testing.assert_array_equal(ds.el.values, np.arange(-90, 91, 15.0))
         assert list(ds.xyz.values) == ["x", "y", "z"]
-        assert ds.srp_force.dims == ("el", "az", "xyz") and ds.lit_area.dims == ("el", "az")
+        assert ds.srp_force.dims == ("az", "el", "xyz") and ds.lit_area.dims == ("az", "el")
         seen = set()
         for name, var in ds.data_vars.items():
             if name == "dir":
@@ -110,11 +110,11 @@ def test_layout_and_channels_equal_the_table(table, exported, tmp_path):
             for a, c in enumerate(channels):
                 values = var.values[..., a] if len(channels) == 3 else var.values
                 assert values.dtype == np.float32
-                # CSV rows: el-major from -90, azimuth fastest, the same flattening as (el, az)
-                np.testing.assert_array_equal(values.reshape(-1), columns[c], err_msg=f"{name} {c}")
+                # CSV rows: el-major from -90, azimuth fastest: the (az, el) array transposed, then flattened
+                np.testing.assert_array_equal(values.T.reshape(-1), columns[c], err_msg=f"{name} {c}")
         assert seen == set(title[5:])  # every table channel, once
         for a, axis in enumerate("xyz"):
-            np.testing.assert_allclose(ds.dir.values[..., a].reshape(-1), columns["dir_" + axis], atol=1e-15)
+            np.testing.assert_allclose(ds.dir.values[..., a].T.reshape(-1), columns["dir_" + axis], atol=1e-15)
         # basis channels of a material with a dot in its name
         assert ds.basis_solar_cells_specular_force.attrs["facetray_channels"].startswith("basis.solar.cells.")
 

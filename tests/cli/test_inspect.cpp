@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "tests/cli/scratch_dir.hpp"
 #include "tests/run_cli.hpp"
 
 namespace fs = std::filesystem;
@@ -25,24 +26,9 @@ void expect_bbox(const nlohmann::json& bbox, const std::array<double, 6>& expect
   for (int k = 0; k < 6; ++k) EXPECT_NEAR(bbox[k / 3][k % 3].get<double>(), expected[k], 1e-12) << bbox.dump();
 }
 
-class InspectCli : public ::testing::Test {
+class InspectCli : public facetray::test::ScratchDirTest {
  protected:
-  void SetUp() override {
-    ASSERT_TRUE(fs::exists(FACETRAY_EXE)) << "build the facetray target first: " << FACETRAY_EXE;
-    dir_ = fs::temp_directory_path() /
-           ("facetray-inspect-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  fs::path write(const std::string& name, const std::string& text) {
-    std::ofstream(dir_ / name) << text;
-    return dir_ / name;
-  }
+  InspectCli() : ScratchDirTest("inspect") {}
   // Cube [0, e]^3 of six outward-wound quads.
   fs::path cube(const std::string& name, double e) {
     std::string s;
@@ -52,7 +38,6 @@ class InspectCli : public ::testing::Test {
     s += "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
     return write(name, s);
   }
-  fs::path dir_;
 };
 
 TEST_F(InspectCli, MissingMeshExitsWithStatus2AndNamesTheFile) {

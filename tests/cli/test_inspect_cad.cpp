@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "tests/cli/scratch_dir.hpp"
 #include "tests/run_cli.hpp"
 
 #ifdef FACETRAY_TEST_OCCT
@@ -22,23 +23,9 @@ using facetray::test::run_facetray;
 
 namespace {
 
-class InspectCad : public ::testing::Test {
+class InspectCad : public facetray::test::ScratchDirTest {
  protected:
-  void SetUp() override {
-    ASSERT_TRUE(fs::exists(FACETRAY_EXE)) << "build the facetray target first: " << FACETRAY_EXE;
-    dir_ = fs::temp_directory_path() / ("facetray-inspect-cad-" + std::to_string(::getpid()) + "-" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  fs::path write(const std::string& name, const std::string& text) {
-    std::ofstream(dir_ / name) << text;
-    return dir_ / name;
-  }
+  InspectCad() : ScratchDirTest("inspect-cad") {}
   // A model in metres around sat.step (millimetres): exact name, glob and colour keys.
   fs::path model() {
     return write("sat.toml",
@@ -47,7 +34,6 @@ class InspectCad : public ::testing::Test {
                  "mesh = \"sat.step\"\nmaterial = \"other\"\ntessellation = { linear = 0.001, angular = 0.3 }\n"
                  "materials = { \"Bus\" = \"mli\", \"W*\" = \"cells\", \"#0000FF\" = \"tank\" }\n");
   }
-  fs::path dir_;
 };
 
 #ifndef FACETRAY_TEST_OCCT

@@ -17,6 +17,7 @@
 
 #include "tables/exr_io.hpp"
 #include "tables/table_data.hpp"
+#include "tests/cli/scratch_dir.hpp"
 #include "tests/run_cli.hpp"
 
 namespace fs = std::filesystem;
@@ -73,19 +74,9 @@ size_t distinct_colours(const Decoded& d) {
 bool warm(const uint8_t* p) { return p[0] > p[2] + 60; }   // cool-warm's red half
 bool cool(const uint8_t* p) { return p[2] > p[0] + 60; }   // its blue half
 
-class PlotCli : public ::testing::Test {
+class PlotCli : public facetray::test::ScratchDirTest {
  protected:
-  void SetUp() override {
-    ASSERT_TRUE(fs::exists(FACETRAY_EXE)) << "build the facetray target first: " << FACETRAY_EXE;
-    dir_ = fs::temp_directory_path() / ("facetray-plot-" + std::to_string(::getpid()) + "-" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
+  PlotCli() : ScratchDirTest("plot") {}
   // A 5-degree table whose channels are simple functions of the direction d: srp.torque = d (so torque.z is
   // +sin(el), torque.y is +cos(el) sin(az)), srp.force = -2 d, lit_area = 1 + d.x; everything else 0.
   fs::path analytic_table() {
@@ -107,7 +98,6 @@ class PlotCli : public ::testing::Test {
     facetray::write_exr(t, p);
     return p;
   }
-  fs::path dir_;
 };
 
 TEST_F(PlotCli, SignedChannelIsDivergingWithNorthUp) {

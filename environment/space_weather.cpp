@@ -17,16 +17,15 @@ std::string date_text(long long day_number) {
   return format_epoch(Epoch{static_cast<double>(day_number) - 0.5}).substr(0, 10);
 }
 
-// "YYYY-MM-DD" as a civil day number, or nullopt.
+// "YYYY-MM-DD" as a civil day number, or nullopt: parse_epoch's calendar checks, without its message.
 std::optional<long long> parse_date(std::string_view s) {
   s = text::trim(s);
-  if (s.size() != 10 || s[4] != '-' || s[7] != '-') return std::nullopt;
-  const auto y = text::parse_int(s.substr(0, 4)), m = text::parse_int(s.substr(5, 2)), d = text::parse_int(s.substr(8, 2));
-  if (!y || !m || !d || *y < 1583 || *m < 1 || *m > 12 || *d < 1 || *d > 31) return std::nullopt;
-  const double jd = julian_date(static_cast<int>(*y), static_cast<int>(*m), static_cast<int>(*d), 0, 0, 0.0);
-  const CivilTime c = civil_time(Epoch{jd});
-  if (c.day != *d) return std::nullopt;  // 2026-02-30 and the like
-  return c.day_number;
+  if (s.size() != 10) return std::nullopt;
+  try {
+    return civil_time(parse_epoch(std::string(s), "DATE")).day_number;
+  } catch (const InputError&) {
+    return std::nullopt;
+  }
 }
 
 }  // namespace

@@ -20,6 +20,13 @@ struct Material {
   double wall_temperature = 300.0;  // K
   double sigma_n = 1.0;             // Schaaf-Chambre normal accommodation
   double sigma_t = 1.0;             // Schaaf-Chambre tangential accommodation
+  // Thermal re-emission of absorbed sunlight (docs/physics.md, "Thermal re-emission"): "none" keeps it, or
+  // "equilibrium" re-emits it at once as a Lambertian emitter. emissivity is of this side (the back's comes from
+  // back_material); required by "equilibrium" on every side that may emit.
+  enum class Thermal { none, equilibrium };
+  Thermal thermal = Thermal::none;
+  std::optional<double> emissivity;  // hemispherical, [0, 1]
+  int line = 0;                      // of the [materials.<name>] header, for messages
 };
 
 // One [[components]] entry: a mesh file placed in the body frame with its materials.
@@ -54,6 +61,8 @@ struct RaySpec {
   std::optional<double> tolerance;   // relative to |F|
   std::optional<int> max_depth;      // adaptive refinement levels
   std::optional<std::string> method;  // "auto" | "first-hit" | "exact-sum" (docs/solver.md, "Two ray methods")
+  std::optional<int> bounces;          // secondary rays per chain after the primary hit (docs/physics.md)
+  std::optional<int> diffuse_samples;  // cosine-weighted rays per Lambertian reflection or emission at the primary hit
 };
 
 struct ModelSpec {

@@ -44,13 +44,15 @@ namespace {
 const std::vector<std::string> kTopKeys = {"name", "description", "units", "reference_point", "materials",
                                            "components", "drag", "rays", "mass"};
 const std::vector<std::string> kMaterialKeys = {"specular", "diffuse", "drag_cd", "accommodation",
-                                                "wall_temperature", "sigma_n", "sigma_t"};
+                                                "wall_temperature", "sigma_n", "sigma_t",
+                                                "emissivity", "thermal"};
 const std::vector<std::string> kComponentKeys = {"name", "mesh", "material", "back_material",
                                                  "materials", "translate", "rotate_deg", "tessellation"};
 const std::vector<std::string> kTessellationKeys = {"linear", "angular"};
 const std::vector<std::string> kDragKeys = {"model", "speed_ratio", "temperature", "velocity", "molar_mass"};
 const std::vector<std::string> kDragModels = {"flat_plate", "newton", "sentman", "schaaf_chambre", "cook"};
-const std::vector<std::string> kRayKeys = {"pixel", "tolerance", "max_depth", "method"};
+const std::vector<std::string> kRayKeys = {"pixel", "tolerance", "max_depth", "method", "bounces",
+                                          "diffuse_samples"};
 const std::vector<std::string> kMassKeys = {"mass", "inertia", "residual_dipole"};
 
 // rho_s + rho_d may exceed 1 by rounding only (0.7 + 0.3 is 1 + 1 ulp in binary).
@@ -75,6 +77,14 @@ Material read_material(const std::string& name, const TomlTable& t) {
   m.wall_temperature = t.positive("wall_temperature").value_or(m.wall_temperature);
   m.sigma_n = t.number_in("sigma_n", 0.0, 2.0).value_or(m.sigma_n);
   m.sigma_t = t.number_in("sigma_t", 0.0, 1.0).value_or(m.sigma_t);
+  m.emissivity = t.number_in("emissivity", 0.0, 1.0);
+  if (auto thermal = t.string("thermal")) {
+    if (*thermal == "equilibrium") m.thermal = Material::Thermal::equilibrium;
+    else if (*thermal != "none") t.fail("thermal", "expected \"none\" or \"equilibrium\", got \"" + *thermal + "\"");
+  }
+  if (m.thermal == Material::Thermal::equilibrium && !m.emissivity)
+    t.fail("thermal", "\"equilibrium\" re-emits the absorbed power in proportion to the emissivity: add emissivity");
+  m.line = t.line();
   return m;
 }
 
@@ -239,6 +249,8 @@ void read_rays(const TomlTable& top, ModelSpec& spec) {
       t.fail("method", "expected \"auto\", \"first-hit\" or \"exact-sum\", got \"" + *method + "\"");
     spec.rays.method = *method;
   }
+  if (auto b = t.integer_in("bounces", 0, 16)) spec.rays.bounces = static_cast<int>(*b);
+  if (auto m = t.integer_in("diffuse_samples", 0, 1024)) spec.rays.diffuse_samples = static_cast<int>(*m);
 }
 
 void read_mass(const TomlTable& top, ModelSpec& spec) {

@@ -194,6 +194,16 @@ const BadCase kBadCases[] = {
     {"method_unknown", "method = \"first-hit\"", "method = \"firsthit\"", nullptr, "method",
      "expected \"auto\", \"first-hit\" or \"exact-sum\""},
     {"method_type", "method = \"first-hit\"", "method = 1", nullptr, "method", "string"},
+    // reflections and thermal re-emission (docs/model-format.md)
+    {"emissivity_high", "sigma_t = 1.0", "sigma_t = 1.0\nemissivity = 1.5", "emissivity = 1.5", "emissivity", "[0, 1]"},
+    {"thermal_unknown", "sigma_t = 1.0", "sigma_t = 1.0\nemissivity = 0.8\nthermal = \"radiative\"",
+     "thermal = \"radiative\"", "thermal", "expected \"none\" or \"equilibrium\", got \"radiative\""},
+    {"thermal_no_emissivity", "sigma_t = 1.0", "sigma_t = 1.0\nthermal = \"equilibrium\"",
+     "thermal = \"equilibrium\"", "thermal", "add emissivity"},
+    {"bounces_high", "max_depth = 2", "max_depth = 2\nbounces = 17", "bounces = 17", "bounces", "[0, 16]"},
+    {"bounces_float", "max_depth = 2", "max_depth = 2\nbounces = 1.5", "bounces = 1.5", "bounces", "integer"},
+    {"samples_negative", "max_depth = 2", "max_depth = 2\ndiffuse_samples = -4", "diffuse_samples = -4",
+     "diffuse_samples", "[0, 1024]"},
     {"mass_negative", "mass = 500.0", "mass = -1.0", nullptr, "mass", "> 0"},
     {"inertia_shape", "inertia = [1, 0, 0, 0, 2, 0, 0, 0, 3]", "inertia = [1, 2, 3]", nullptr, "inertia",
      "9 numbers"},
@@ -223,6 +233,22 @@ TEST_P(BadModel, ThrowsInputErrorNamingFileLineAndKey) {
 
 INSTANTIATE_TEST_SUITE_P(Cases, BadModel, ::testing::ValuesIn(kBadCases),
                          [](const auto& info) { return std::string(info.param.label); });
+
+TEST(ModelFile, ReflectionAndThermalKeysLoad) {
+  std::string text = replaced(kBase, "max_depth = 2", "max_depth = 2\nbounces = 3\ndiffuse_samples = 16");
+  text = replaced(text, "sigma_t = 1.0", "sigma_t = 1.0\nemissivity = 0.85\nthermal = \"equilibrium\"");
+  const ModelSpec spec = load_model_spec(write_model(text));
+  EXPECT_EQ(spec.rays.bounces, 3);
+  EXPECT_EQ(spec.rays.diffuse_samples, 16);
+  EXPECT_EQ(spec.materials[0].thermal, Material::Thermal::equilibrium);
+  EXPECT_EQ(spec.materials[0].emissivity, 0.85);
+  // Unset: the classic law, and no re-emission.
+  EXPECT_EQ(spec.materials[1].thermal, Material::Thermal::none);
+  EXPECT_FALSE(spec.materials[1].emissivity.has_value());
+  const ModelSpec base = load_model_spec(write_model(kBase));
+  EXPECT_FALSE(base.rays.bounces.has_value());
+  EXPECT_FALSE(base.rays.diffuse_samples.has_value());
+}
 
 TEST(ModelFile, BaseModelIsValid) {
   // Guards the table above: each bad case differs from a file that loads.

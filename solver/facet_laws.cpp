@@ -50,6 +50,15 @@ Eigen::Vector3d srp_facet(const Eigen::Vector3d& S, const Eigen::Vector3d& n, do
   return -a_proj * ((1.0 - rho_s) * S + (2.0 * rho_s * cos_theta + (2.0 / 3.0) * rho_d) * n);
 }
 
+Eigen::Vector3d lambertian_recoil(const Eigen::Vector3d& n, double power) { return -(2.0 / 3.0) * power * n; }
+
+Eigen::Vector3d thermal_reemission(const Eigen::Vector3d& n, double cos_theta, double a_proj, double rho_s,
+                                   double rho_d, double own, double other) {
+  if (!(cos_theta > 0.0)) return Eigen::Vector3d::Zero();
+  // What the lit side absorbs leaves both sides as Lambertian emission: recoil -2/3 P_i n_i per side.
+  return lambertian_recoil(n, (1.0 - rho_s - rho_d) * a_proj * (own - other));
+}
+
 PressureShear sentman(double c, double s, double alpha, double T_wall, double T_inf) {
   const Flux f = flux(c, s);
   // Sentman (1961) with Schamberg's accommodation and Moe et al. (2004)'s sqrt(2/3) form (ADBSat coeff_sentman.m):

@@ -18,6 +18,22 @@ inline constexpr double kAtomicMassUnit = 1.66053906660e-27;  // kg, CODATA 2018
 Eigen::Vector3d srp_facet(const Eigen::Vector3d& S, const Eigen::Vector3d& n, double cos_theta, double a_proj,
                           double rho_s, double rho_d);
 
+// Recoil of Lambertian emission per unit P: power `power` (per unit P, m^2) leaving a flat surface of outward unit
+// normal n as a cosine-law emitter carries momentum (2/3) power along n (Lambert; Milani, Nobili & Farinella
+// 1987, "Non-gravitational perturbations and satellite geodesy", sec. 3.2): F = -(2/3) power n.
+Eigen::Vector3d lambertian_recoil(const Eigen::Vector3d& n, double power);
+
+// Thermal re-emission of the absorbed sunlight (1 - rho_s - rho_d) a_proj in equilibrium (docs/physics.md):
+// the fractions `own` from the lit side (normal n) and `other` from the opposite side of a thin plate (normal -n),
+// F = -(2/3) (1 - rho_s - rho_d) a_proj (own - other) n, with cos(theta) = n . S > 0; zero otherwise.
+Eigen::Vector3d thermal_reemission(const Eigen::Vector3d& n, double cos_theta, double a_proj, double rho_s,
+                                   double rho_d, double own, double other);
+
+// Specular reflection of a ray travelling along d off a surface of unit normal n: d - 2 (d . n) n.
+inline Eigen::Vector3d specular_direction(const Eigen::Vector3d& d, const Eigen::Vector3d& n) {
+  return d - 2.0 * d.dot(n) * n;
+}
+
 // Normal-pressure and shear coefficients of one facet side on the area A (not the projected area):
 // F = q A (c_tau t - c_p n), t = unit tangential component of -dir on the facet.
 struct PressureShear {

@@ -16,6 +16,7 @@
 
 #include "solver/exposed_sides.hpp"
 #include "solver/footprint.hpp"
+#include "solver/light_chains.hpp"
 #include "solver/ray_frame.hpp"
 
 namespace facetray {
@@ -46,6 +47,10 @@ struct Evaluator {
   const Frame& f;
   bool basis;
   int k;
+  bool thermal;                 // some material re-emits (side_emission is then looked up per side)
+  const LightChains* chains;    // first_hit only: follow the lit side's light on; nullptr = the classic law
+
+  Emission emission(uint32_t prim, bool front) const { return thermal ? side_emission(g, prim, front) : Emission{}; }
 
   uint64_t operator()(RayHits& r, const Eigen::Vector3d& origin, double* vals) const {
     auto& h = r.h;
@@ -79,7 +84,8 @@ struct Evaluator {
         const uint16_t mat = front ? g.front_material[prim] : g.back_material(prim);
         const double cs = std::max(std::abs(c), 1e-6);  // grazing: cap 1/c so one ray cannot blow up the sum
         const Eigen::Vector3d arm = origin - double(h[i].t) * f.dir - g.spec.reference_point;
-        add_side(vals, basis, f.dir, n, cs, 1.0 / cs, arm, g.spec.materials[mat], mat, env, 1.0);
+        add_side(vals, basis, f.dir, n, cs, 1.0 / cs, arm, g.spec.materials[mat], mat, env, 1.0,
+                 emission(prim, front));
         // |1 keeps a shadowed ray's signature nonzero, so 0 always means "nothing behind the lit surface".
         sig = mix(sig ^ (uint64_t(g.component(prim)) << 40) ^ (uint64_t(mat) << 24) ^ normal_bucket(n)) | 1;
       }
@@ -92,7 +98,8 @@ struct Evaluator {
   // it, in traversal order, and are dropped). Its lit face is the one the rules above light; the ray's values are
   // that face's laws per unit projected area. Signature 0: a miss; kBlocked: stopped by a side that takes no light.
   static constexpr uint64_t kBlocked = 2;
-  uint64_t first_hit(RayHits& r, const Eigen::Vector3d& origin, double* vals) const {
+  uint64_t first_hit(RayHits& r, const Eigen::Vector3d& origin, double* vals, uint64_t key, double cell_area,
+                     uint64_t& secondary) const {
     auto& h = r.h;
     if (h.empty()) return 0;
     float nearest = h[0].t;
@@ -120,8 +127,13 @@ struct Evaluator {
     const uint16_t mat = front ? g.front_material[prim] : g.back_material(prim);
     const double cs = std::max(std::abs(nw.dot(f.dir)), 1e-6);  // grazing: cap 1/c as the correction does
     const Eigen::Vector3d arm = origin - double(h[size_t(lit)].t) * f.dir - g.spec.reference_point;
-    add_side(vals, basis, f.dir, n, cs, 1.0 / cs, arm, g.spec.materials[mat], mat, env, 1.0);
-    return mix((uint64_t(g.component(prim)) << 40) ^ (uint64_t(mat) << 24) ^ normal_bucket(n)) | 1;
+    add_side(vals, basis, f.dir, n, cs, 1.0 / cs, arm, g.spec.materials[mat], mat, env, 1.0, emission(prim, front));
+    const uint64_t sig = mix((uint64_t(g.component(prim)) << 40) ^ (uint64_t(mat) << 24) ^ normal_bucket(n));
+    if (!chains) return sig | 1;
+    // Where the reflected image changes (the specular path meets another part) is an edge to refine too.
+    const uint64_t chain = chains->trace(arm + g.spec.reference_point, prim, front, f.dir,
+                                         mix(f.seed ^ key ^ 0xc4a1b5ULL), cell_area, vals, secondary);
+    return mix(sig ^ chain) | 1;
   }
 
   // An edge hit whose layer already holds an edge hit of the same component and side: the same crossing.
@@ -137,7 +149,7 @@ struct Evaluator {
 // Casts up to 16 cells as one coherent packet; fills one signature per cell, and k values where it is nonzero.
 // `deepest` keeps the most hits any one ray had.
 void cast_cells(RTCScene scene, const Frame& f, const Evaluator& eval, RayMethod method, bool jitter,
-                const Cell* cells, int count, uint64_t* sig, double* vals, uint32_t& deepest) {
+                const Cell* cells, int count, uint64_t* sig, double* vals, uint32_t& deepest, uint64_t& secondary) {
   // Per thread, reused: a hit list keeps its capacity, so deep stacks do not allocate per packet.
   thread_local std::array<RayHits, 16> hits;
   std::array<Eigen::Vector3d, 16> origin;
@@ -147,7 +159,8 @@ void cast_cells(RTCScene scene, const Frame& f, const Evaluator& eval, RayMethod
       for (const auto& h : hits[l].h) __builtin_prefetch(&eval.g.triangles[h.prim]);
     for (int l = 0; l < count; ++l) {
       deepest = std::max(deepest, uint32_t(hits[l].h.size()));
-      sig[l] = eval.first_hit(hits[l], origin[l], vals + size_t(l) * eval.k);
+      sig[l] = eval.first_hit(hits[l], origin[l], vals + size_t(l) * eval.k, cells[l].key,
+                              cells[l].size * cells[l].size, secondary);
     }
     return;
   }
@@ -188,6 +201,7 @@ struct TileOut {
   std::vector<double> acc;
   RayPassResult err;
   uint64_t rays = 0;
+  uint64_t secondary = 0;  // rays of the light chains (LightChains::trace)
   uint32_t deepest = 0;
 };
 
@@ -241,7 +255,9 @@ RayPassResult ray_pass(const RayPassInput& in) {
   const int k = Accumulator::size(in.basis, g.spec.materials.size());
 
   const Frame f = rays::make_frame(scene, in.dir, in.pixel, in.seed);
-  const Evaluator eval{g, *in.env, f, in.basis, k};
+  bool thermal = false;
+  for (const Material& m : g.spec.materials) thermal |= m.thermal == Material::Thermal::equilibrium;
+  const Evaluator eval{g, *in.env, f, in.basis, k, thermal, in.method == RayMethod::first_hit ? in.chains : nullptr};
   const int n = f.n;
   const size_t tiles = size_t(f.tiles_x) * f.tiles_x;
   std::unique_ptr<PixelArrays> arrays = pool().take();
@@ -269,7 +285,8 @@ RayPassResult ray_pass(const RayPassInput& in) {
     thread_local std::vector<double> v;
     v.resize(16 * size_t(k));
     rays::for_each_packet(f, t, mask, [&](const Cell* cells, const int* idx, int count) {
-      cast_cells(scene.get(), f, eval, in.method, in.jitter, cells, count, s, v.data(), out[t].deepest);
+      cast_cells(scene.get(), f, eval, in.method, in.jitter, cells, count, s, v.data(), out[t].deepest,
+                 out[t].secondary);
       out[t].rays += count;
       for (int l = 0; l < count; ++l) {
         sig[idx[l]] = s[l];
@@ -350,7 +367,7 @@ RayPassResult ray_pass(const RayPassInput& in) {
       for (size_t c0 = 0; c0 < level.size(); c0 += 16) {
         const int count = int(std::min<size_t>(16, level.size() - c0));
         cast_cells(scene.get(), f, eval, in.method, in.jitter, level.data() + c0, count, s.data() + c0,
-                   v.data() + c0 * k, o.deepest);
+                   v.data() + c0 * k, o.deepest, o.secondary);
         o.rays += count;
       }
       std::vector<Cell> next;
@@ -406,6 +423,7 @@ RayPassResult ray_pass(const RayPassInput& in) {
   for (const TileOut& o : out) {  // fixed tile order: identical bits for any thread count
     for (int m = 0; m < k; ++m) r.sum[m] += o.acc[m];
     r.rays += o.rays;
+    r.secondary_rays += o.secondary;
     r.deepest_stack = std::max(r.deepest_stack, o.deepest);
     r.var_srp_force += o.err.var_srp_force;
     r.var_srp_torque += o.err.var_srp_torque;

@@ -22,10 +22,12 @@ enum class RayMethod : uint8_t {
 };
 
 class Footprint;
+class LightChains;
 
 struct RayPassResult {
   std::vector<double> sum;     // Accumulator layout; what it means depends on RayMethod
-  uint64_t rays = 0;
+  uint64_t rays = 0;            // primary rays
+  uint64_t secondary_rays = 0;  // reflected and emitted rays followed on (RayPassInput::chains)
   uint32_t deepest_stack = 0;  // most hits one ray collected: the whole stack (shadow_correction, every hit is
                                // kept) or its first layer (first_hit)
   double var_srp_force = 0, var_srp_torque = 0, var_drag_force = 0, var_drag_torque = 0;  // error variances
@@ -35,6 +37,7 @@ struct RayPassInput {
   const Scene* scene = nullptr;
   const physics::DragEnvironment* env = nullptr;
   const Footprint* footprint = nullptr;  // packets it rules out are not cast (they cannot hit); nullptr = all
+  const LightChains* chains = nullptr;   // first_hit: reflections and re-emission followed on; nullptr = none
   RayMethod method = RayMethod::shadow_correction;
   Eigen::Vector3d dir;
   double pixel = 0.0;

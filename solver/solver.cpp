@@ -15,6 +15,7 @@
 #include "geometry/scene.hpp"
 #include "solver/exposed_sides.hpp"
 #include "solver/footprint.hpp"
+#include "solver/light_chains.hpp"
 #include "solver/ray_pass.hpp"
 #include "tables/input_error.hpp"
 
@@ -53,6 +54,8 @@ SolverSettings settings_from_model(const ModelSpec& spec, const RayOverrides& ov
   if (depth) s.max_depth = *depth;
   if (over.method) s.method = *over.method;
   else if (spec.rays.method) s.method = solver_method_from_string(*spec.rays.method).value_or(SolverMethod::automatic);
+  s.bounces = over.bounces.value_or(spec.rays.bounces.value_or(0));
+  s.diffuse_samples = over.diffuse_samples.value_or(spec.rays.diffuse_samples.value_or(0));
   return s;
 }
 
@@ -66,12 +69,27 @@ Solver::Solver(const Geometry& geometry, SolverSettings settings)
   if (settings_.max_depth < 0 || settings_.max_depth > 8)
     throw InputError("[rays] max_depth: expected an integer from 0 to 8");
   if (!settings_.adaptive) settings_.max_depth = 0;
+  if (settings_.bounces < 0 || settings_.bounces > 16)
+    throw InputError("[rays] bounces: expected an integer from 0 to 16, got " + std::to_string(settings_.bounces));
+  if (settings_.diffuse_samples < 0 || settings_.diffuse_samples > 1024)
+    throw InputError("[rays] diffuse_samples: expected an integer from 0 to 1024, got " +
+                     std::to_string(settings_.diffuse_samples));
+  if (settings_.bounces > 0 && settings_.basis)
+    throw InputError("--basis: with [rays] bounces > 0 the force is no longer linear in the reflectivities (light "
+                     "reflected twice scales as rho^2), so a linear optical basis would be wrong; build the basis "
+                     "with bounces = 0, or build one table per reflectivity state");
+  if (settings_.bounces > 0 && settings_.method == SolverMethod::exact_sum)
+    throw InputError("[rays] method: \"exact-sum\" cannot follow reflections (bounces > 0): the secondary rays "
+                     "start where primary rays light a surface; use \"first-hit\" or \"auto\"");
+  check_emissivities(geometry);
   drag_->env = physics::resolve_drag(geometry.spec.drag, geometry.spec.file.string());
   // The BVH build's temporary arrays peak higher than the groups; build it first so the two peaks never add.
   scene_ = std::make_unique<Scene>(geometry);
   drag_->groups = group_exposed_sides(geometry);
   drag_->facing = std::make_unique<FacingArea>(drag_->groups);
   footprint_ = std::make_unique<Footprint>(geometry);
+  if (settings_.bounces > 0)
+    chains_ = std::make_unique<LightChains>(*scene_, ChainSettings{settings_.bounces, settings_.diffuse_samples});
   const int k = Accumulator::size(settings_.basis, geometry.spec.materials.size());
   if (settings_.pixel > 0.0 && double(ray_pass_bytes(scene_->radius(), settings_.pixel, k)) > settings_.max_pass_bytes)
     throw InputError("[rays] pixel: " + std::to_string(settings_.pixel) + " m on a model of radius " +
@@ -108,6 +126,27 @@ void Solver::add_tessellation_error(DirectionResult& r) const {
   r.err_drag_torque += drag * area * arm;
 }
 
+// Fractions of the incident power; the in-flight light's bound (a full reversal of its momentum) joins the SRP
+// error only when bounces > 0, so the classic law's results, error included, stay as they were.
+void Solver::add_energy(const std::vector<double>& total, double var_retained, DirectionResult& r) const {
+  const double lit = total[Accumulator::kLit];
+  EnergyBudget& e = r.energy;
+  if (lit > 0.0) {
+    e.retained = total[Accumulator::kRetained] / lit;
+    e.reflected_escaped = total[Accumulator::kReflectedEscaped] / lit;
+    e.emitted_escaped = total[Accumulator::kEmittedEscaped] / lit;
+    e.in_flight = total[Accumulator::kInFlight] / lit;
+    e.retained_standard_error = std::sqrt(var_retained) / lit;
+  }
+  const double arm = (scene_->centre() - geometry_.spec.reference_point).norm() + scene_->radius();
+  r.err_srp_force_in_flight = 2.0 * std::max(0.0, total[Accumulator::kInFlight]);
+  r.err_srp_torque_in_flight = r.err_srp_force_in_flight * arm;
+  if (settings_.bounces > 0) {
+    r.err_srp_force += r.err_srp_force_in_flight;
+    r.err_srp_torque += r.err_srp_torque_in_flight;
+  }
+}
+
 double Solver::expected_cost(const Eigen::Vector3d& dir) const { return (*drag_->facing)(dir.normalized()); }
 
 DirectionResult Solver::solve(const Eigen::Vector3d& dir_in) const {
@@ -121,6 +160,7 @@ DirectionResult Solver::solve(const Eigen::Vector3d& dir_in) const {
   in.scene = scene_.get();
   in.env = &drag_->env;
   in.footprint = footprint_.get();
+  in.chains = chains_.get();
   in.dir = dir;
   in.max_depth = settings_.max_depth;
   in.jitter = settings_.jitter;
@@ -133,9 +173,10 @@ DirectionResult Solver::solve(const Eigen::Vector3d& dir_in) const {
   in.pixel = settings_.pixel > 0.0 ? settings_.pixel : (by_tolerance ? R / 64.0 : R / 128.0);
 
   RayPassResult pass;
-  uint64_t rays = 0;
+  uint64_t rays = 0, secondary = 0;
   uint32_t deepest = 0;
-  SolverMethod method = settings_.method;
+  // Secondary rays start where primary rays light a surface: only the first-hit method has those.
+  SolverMethod method = chains_ ? SolverMethod::first_hit : settings_.method;
   bool have_pass = false;
   if (method == SolverMethod::automatic) {
     // A uniform first-hit probe at R/32 (or the pixel, if coarser) measures the lit area to a per cent or two;
@@ -168,6 +209,7 @@ DirectionResult Solver::solve(const Eigen::Vector3d& dir_in) const {
     if (!have_pass) {
       pass = ray_pass(in);
       rays += pass.rays;
+      secondary += pass.secondary_rays;
       deepest = std::max(deepest, pass.deepest_stack);
     }
     have_pass = false;
@@ -178,7 +220,8 @@ DirectionResult Solver::solve(const Eigen::Vector3d& dir_in) const {
     const double fs = force(Accumulator::kSrpF).norm(), fd = force(Accumulator::kDragF).norm();
     // A zero force has no relative error to meet (0/0 would be NaN and end the search unchecked).
     auto over = [&](double var, double f) { return f > 0.0 ? kErrorSigmas * std::sqrt(var) / (settings_.tolerance * f) : 0.0; };
-    const double ratio = std::max(over(pass.var_srp_force, fs), over(pass.var_drag_force, fd));
+    const double ratio =
+        std::max(over(pass.var_srp_force + pass.sum[Accumulator::kVarSrpF], fs), over(pass.var_drag_force, fd));
     met = !(ratio > 1.0);
     if (met) break;
     // The boundary error falls about as pixel^1.5 (docs/solver.md): jump near the pixel that meets the target,
@@ -196,11 +239,16 @@ DirectionResult Solver::solve(const Eigen::Vector3d& dir_in) const {
   r.srp = {vec(Accumulator::kSrpF), vec(Accumulator::kSrpT)};
   r.drag = {vec(Accumulator::kDragF), vec(Accumulator::kDragT)};
   r.lit_area = total[Accumulator::kLit];
-  r.rays = rays;
+  r.rays = rays + secondary;
+  r.secondary_rays = secondary;
   r.deepest_stack = deepest;
   r.tolerance_met = met;
-  r.err_srp_force = kErrorSigmas * std::sqrt(pass.var_srp_force);
-  r.err_srp_torque = kErrorSigmas * std::sqrt(pass.var_srp_torque);
+  // The boundary cells' error and the diffuse samples' are independent: their variances add.
+  r.err_srp_force = kErrorSigmas * std::sqrt(pass.var_srp_force + pass.sum[Accumulator::kVarSrpF]);
+  r.err_srp_torque = kErrorSigmas * std::sqrt(pass.var_srp_torque + pass.sum[Accumulator::kVarSrpT]);
+  r.err_srp_force_monte_carlo = std::sqrt(pass.sum[Accumulator::kVarSrpF]);
+  r.err_srp_torque_monte_carlo = std::sqrt(pass.sum[Accumulator::kVarSrpT]);
+  add_energy(total, pass.sum[Accumulator::kVarRetained], r);
   r.err_drag_force = kErrorSigmas * std::sqrt(pass.var_drag_force);
   r.err_drag_torque = kErrorSigmas * std::sqrt(pass.var_drag_torque);
   if (geometry_.tessellation_area > 0.0) add_tessellation_error(r);

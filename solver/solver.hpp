@@ -14,6 +14,7 @@ namespace facetray {
 
 class Scene;
 class Footprint;
+class LightChains;
 
 // Per-material linear terms of the SRP and flat-plate drag laws (docs/physics.md, "basis"):
 //   F_srp = absorb + rho_s * specular + rho_d * diffuse,   F_drag = C_D * drag.
@@ -47,6 +48,22 @@ struct SolverSettings {
   // ratios over 16 directions (bench_accuracy's): sample spacecraft 1.04-1.37, where the exact sum is the faster
   // at equal error; LRO 1.6-2.1 and Aquarius 3.5-4.9, where first-hit is (docs/performance.md).
   double hidden_fraction = 0.5;
+  // Reflections and re-emission followed on (docs/physics.md, "Reflections and re-emission"): secondary rays per
+  // chain after the primary hit (0 = the classic facet law), and cosine-weighted rays per Lambertian part at the
+  // primary hit (0 = Lambertian light is not followed). bounces > 0 needs the first-hit method and no basis.
+  int bounces = 0;
+  int diffuse_samples = 0;
+};
+
+// Where the incident power P lit_area went, as fractions of it (docs/physics.md, "Energy bookkeeping"); they add
+// up to 1. in_flight: light leaving a surface along a path no ray followed (all reflected and emitted light when
+// bounces = 0), counted as escaping by the facet law.
+struct EnergyBudget {
+  double retained = 0.0;           // absorbed and not re-emitted
+  double reflected_escaped = 0.0;  // reflected, then seen to leave the spacecraft
+  double emitted_escaped = 0.0;    // re-emitted (thermal = "equilibrium"), then seen to leave
+  double in_flight = 0.0;
+  double retained_standard_error = 0.0;  // of the diffuse samples' Monte Carlo estimate of `retained`
 };
 
 struct DirectionResult {
@@ -54,7 +71,8 @@ struct DirectionResult {
   Wrench srp;                                     // per unit radiation pressure P
   Wrench drag;                                    // per unit dynamic pressure q
   double lit_area = 0.0;                          // m^2, cross-section perpendicular to dir that the rays hit
-  uint64_t rays = 0;
+  uint64_t rays = 0;                              // every ray cast, secondary_rays included
+  uint64_t secondary_rays = 0;                    // of the light chains (bounces > 0)
   uint32_t deepest_stack = 0;                     // most hits one ray collected (all are kept, none dropped)
   SolverMethod method = SolverMethod::exact_sum;  // the method this direction used (never automatic)
   bool tolerance_met = true;                      // false: a tolerance was set and the finest pixel allowed
@@ -63,6 +81,13 @@ struct DirectionResult {
   double err_drag_force = 0.0, err_drag_torque = 0.0;
   double tessellation_area = 0.0;                 // m^2, STEP/IGES: Geometry::tessellation_area, whose force
                                                   // bound is included in the err_* above (docs/step-iges.md)
+  EnergyBudget energy;
+  // Light in flight could change the SRP force by at most 2 x its power (a full reversal), the torque by that
+  // times the farthest lever arm: m^2, m^3. Included in err_srp_* when bounces > 0 (the classic law's own
+  // estimate is left as it was for bounces = 0).
+  double err_srp_force_in_flight = 0.0, err_srp_torque_in_flight = 0.0;
+  // Standard error (1 sigma) of the diffuse samples, m^2 and m^3; kErrorSigmas times it is in err_srp_*.
+  double err_srp_force_monte_carlo = 0.0, err_srp_torque_monte_carlo = 0.0;
   std::vector<MaterialBasis> basis;               // per material, when SolverSettings::basis
 };
 
@@ -80,6 +105,7 @@ struct RayOverrides {
   std::optional<double> pixel, tolerance;
   std::optional<int> max_depth;
   std::optional<SolverMethod> method;
+  std::optional<int> bounces, diffuse_samples;
 };
 
 // Solver settings from the model's [rays] table and any overrides: a pixel with no tolerance anywhere is a fixed
@@ -107,12 +133,14 @@ class Solver {
  private:
   double finest_pixel(double radius, int k) const;  // the smallest pixel max_pass_bytes allows
   void add_tessellation_error(DirectionResult& r) const;  // STEP/IGES area change (solver.cpp)
+  void add_energy(const std::vector<double>& total, double var_retained, DirectionResult& r) const;
   const Geometry& geometry_;
   SolverSettings settings_;
   std::unique_ptr<Scene> scene_;
   struct DragTables;
   std::unique_ptr<DragTables> drag_;
   std::unique_ptr<Footprint> footprint_;
+  std::unique_ptr<LightChains> chains_;  // bounces > 0
 };
 
 }  // namespace facetray

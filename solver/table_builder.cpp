@@ -90,7 +90,11 @@ std::string solver_settings_json(const SolverSettings& s) {
                             {"adaptive", s.adaptive}, {"jitter", s.jitter},       {"seed", s.seed},
                             {"basis", s.basis},       {"error_sigmas", kErrorSigmas},
                             {"method", to_string(s.method)}};
-  return j.dump();  // keys sorted, shortest round-trip numbers: deterministic
+  // Only when set: tables of the classic law keep the settings, and so the model hash, they always had.
+  nlohmann::json out = j;
+  if (s.bounces > 0) out["bounces"] = s.bounces;
+  if (s.bounces > 0 && s.diffuse_samples > 0) out["diffuse_samples"] = s.diffuse_samples;
+  return out.dump();  // keys sorted, shortest round-trip numbers: deterministic
 }
 
 namespace {
@@ -155,6 +159,10 @@ std::map<std::string, std::string> table_metadata(const ModelSpec& spec, const S
                          {"wall_temperature", m.wall_temperature},
                          {"sigma_n", m.sigma_n},
                          {"sigma_t", m.sigma_t}};
+  for (const auto& m : spec.materials) {  // only when set, so that earlier tables' metadata stays as it was
+    if (m.emissivity) materials[m.name]["emissivity"] = *m.emissivity;
+    if (m.thermal == Material::Thermal::equilibrium) materials[m.name]["thermal"] = "equilibrium";
+  }
   const physics::DragEnvironment env = physics::resolve_drag(spec.drag, spec.file.string());
   nlohmann::json drag = nlohmann::json::object();
   if (env.model != physics::DragModel::flat_plate && env.model != physics::DragModel::newton) {

@@ -339,10 +339,11 @@ TEST(Checkpoint, RoundTripsEveryBitAndOnlyDoneDirections) {
 
 // The proof that the basis is right: a --basis table recombined for new coefficients equals a table
 // re-traced with those coefficients, to float rounding. The plates shadow each other, so the ray-pass correction
-// is part of what is recombined.
-TEST(TableBuilder, RecombinedBasisEqualsRetracedTable) {
-  TempDir dir("basis");
-  const build_test::Optics cells{0.1, 0.2, 2.0}, kapton{0.4, 0.3, 2.4}, mli{0.05, 0.6, 2.2};
+// is part of what is recombined. e < 0: no re-emission; else every material re-emits in equilibrium with these
+// emissivities, whose recoil -(2/3)(1 - rho_s - rho_d) a (f_own - f_other) n is linear in rho_s, rho_d too.
+void check_recombination(const std::string& name, double e_cells, double e_kapton, double e_mli) {
+  TempDir dir(name);
+  const build_test::Optics cells{0.1, 0.2, 2.0, e_cells}, kapton{0.4, 0.3, 2.4, e_kapton}, mli{0.05, 0.6, 2.2, e_mli};
   const Geometry g = load_geometry(build_test::write_plates_model(dir.path, cells, kapton, mli));
   // A fixed pixel: a tolerance search would pick its pixel from each table's own forces, so the two tables
   // would not be traced with the same rays.
@@ -355,8 +356,9 @@ TEST(TableBuilder, RecombinedBasisEqualsRetracedTable) {
   const Table original = Table::load(dir / "basis.exr");
   EXPECT_EQ(original.basis_materials(), (std::vector<std::string>{"cells", "kapton", "mli"}));
 
-  const build_test::Optics cells2{0.5, 0.1, 1.5}, kapton2{0.0, 0.9, 3.0}, mli2{0.7, 0.25, 2.6};
-  TempDir dir2("basis-retraced");
+  const build_test::Optics cells2{0.5, 0.1, 1.5, e_cells}, kapton2{0.0, 0.9, 3.0, e_kapton},
+      mli2{0.7, 0.25, 2.6, e_mli};
+  TempDir dir2(name + "-retraced");
   const Geometry g2 = load_geometry(build_test::write_plates_model(dir2.path, cells2, kapton2, mli2));
   build(g2, fixed(g2, false), grid_of(15, 15), dir2 / "retraced.exr");
   const TableData retraced = read_exr(dir2 / "retraced.exr");
@@ -377,6 +379,12 @@ TEST(TableBuilder, RecombinedBasisEqualsRetracedTable) {
     EXPECT_LE(worst, 1e-6 * scale) << (*group)[0];
     EXPECT_GT(moved, 1e-2 * scale) << (*group)[0] << ": the new coefficients must change the table";
   }
+}
+
+TEST(TableBuilder, RecombinedBasisEqualsRetracedTable) { check_recombination("basis", -1, -1, -1); }
+
+TEST(TableBuilder, RecombinedBasisWithThermalReemissionEqualsRetracedTable) {
+  check_recombination("basis-thermal", 0.8, 0.5, 0.3);
 }
 
 TEST(Progress, LinesCountOnlyThisRunsDirectionsInTheRate) {

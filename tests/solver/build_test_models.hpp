@@ -77,6 +77,7 @@ inline std::string square_obj(double a) {
 
 struct Optics {
   double specular, diffuse, drag_cd;
+  double emissivity = -1.0;  // >= 0: thermal = "equilibrium" with this emissivity; < 0: no re-emission
 };
 
 // The box (half sizes 0.5, 1, 1.5 m) in one material, torques about an off-centre reference point.
@@ -101,7 +102,9 @@ inline fs::path write_plates_model(const fs::path& dir, Optics cells = {0.1, 0.2
   s.precision(17);
   auto material = [&s](const char* name, Optics m) {
     s << "[materials." << name << "]\nspecular = " << m.specular << "\ndiffuse = " << m.diffuse
-      << "\ndrag_cd = " << m.drag_cd << "\n\n";
+      << "\ndrag_cd = " << m.drag_cd << "\n";
+    if (m.emissivity >= 0.0) s << "emissivity = " << m.emissivity << "\nthermal = \"equilibrium\"\n";
+    s << "\n";
   };
   s << "name = \"plates\"\nreference_point = [0.05, 0.0, 0.1]\n\n";
   material("cells", cells);

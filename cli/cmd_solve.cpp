@@ -46,6 +46,7 @@ nlohmann::json result_json(const DirectionResult& r) {
           {"drag", wrench_json(r.drag)},
           {"lit_area", r.lit_area},
           {"rays", r.rays},
+          {"secondary_rays", r.secondary_rays},
           {"deepest_stack", r.deepest_stack},
           {"tolerance_met", r.tolerance_met},
           {"method", to_string(r.method)},
@@ -54,7 +55,17 @@ nlohmann::json result_json(const DirectionResult& r) {
             {"srp_torque", r.err_srp_torque},
             {"drag_force", r.err_drag_force},
             {"drag_torque", r.err_drag_torque},
-            {"tessellation_area", r.tessellation_area}}}};  // m^2, STEP/IGES (docs/step-iges.md); 0 otherwise
+            {"tessellation_area", r.tessellation_area},  // m^2, STEP/IGES (docs/step-iges.md); 0 otherwise
+            {"srp_force_in_flight", r.err_srp_force_in_flight},
+            {"srp_torque_in_flight", r.err_srp_torque_in_flight},
+            {"srp_force_monte_carlo", r.err_srp_force_monte_carlo},
+            {"srp_torque_monte_carlo", r.err_srp_torque_monte_carlo}}},
+          {"energy",
+           {{"retained", r.energy.retained},
+            {"reflected_escaped", r.energy.reflected_escaped},
+            {"emitted_escaped", r.energy.emitted_escaped},
+            {"in_flight", r.energy.in_flight},
+            {"retained_standard_error", r.energy.retained_standard_error}}}};
 }
 
 void print_text(const DirectionResult& r) {

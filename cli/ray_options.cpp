@@ -13,6 +13,9 @@ void add_ray_options(CLI::App& sub, RayOptions& r) {
   sub.add_option("--tolerance", r.tolerance, "Target relative force error (overrides [rays] tolerance)");
   sub.add_option("--max-depth", r.max_depth, "Adaptive refinement levels (overrides [rays] max_depth)");
   sub.add_option("--method", r.method, "Ray method: auto, first-hit or exact-sum (overrides [rays] method)");
+  sub.add_option("--bounces", r.bounces, "Secondary rays per chain after the primary hit (overrides [rays] bounces)");
+  sub.add_option("--diffuse-samples", r.diffuse_samples,
+                 "Cosine-weighted rays per Lambertian reflection or emission (overrides [rays] diffuse_samples)");
 }
 
 SolverSettings solver_settings(const ModelSpec& spec, const RayOptions& r) {
@@ -36,6 +39,17 @@ SolverSettings solver_settings(const ModelSpec& spec, const RayOptions& r) {
     over.method = solver_method_from_string(*r.method);
     if (!over.method) throw InputError("--method " + *r.method + ": expected auto, first-hit or exact-sum");
   }
+  if (r.bounces) {
+    if (*r.bounces < 0 || *r.bounces > 16)
+      throw InputError("--bounces " + std::to_string(*r.bounces) + ": expected an integer from 0 to 16");
+    over.bounces = *r.bounces;
+  }
+  if (r.diffuse_samples) {
+    if (*r.diffuse_samples < 0 || *r.diffuse_samples > 1024)
+      throw InputError("--diffuse-samples " + std::to_string(*r.diffuse_samples) +
+                       ": expected an integer from 0 to 1024");
+    over.diffuse_samples = *r.diffuse_samples;
+  }
   return settings_from_model(spec, over);
 }
 
@@ -45,6 +59,8 @@ std::string ray_options_text(const RayOptions& r) {
   if (r.tolerance) c += " --tolerance " + text::shortest(*r.tolerance);
   if (r.max_depth) c += " --max-depth " + std::to_string(*r.max_depth);
   if (r.method) c += " --method " + *r.method;
+  if (r.bounces) c += " --bounces " + std::to_string(*r.bounces);
+  if (r.diffuse_samples) c += " --diffuse-samples " + std::to_string(*r.diffuse_samples);
   return c;
 }
 

@@ -118,7 +118,8 @@ py::dict info(const Table& t) {
 }
 
 py::dict solve(const std::filesystem::path& model, const Dirs& dirs, std::optional<double> pixel,
-               std::optional<double> tolerance, std::optional<int> max_depth, std::optional<std::string> method) {
+               std::optional<double> tolerance, std::optional<int> max_depth, std::optional<std::string> method,
+               std::optional<int> bounces, std::optional<int> diffuse_samples) {
   const DirView v = view_of(dirs);
   std::vector<Eigen::Vector3d> d(v.n);
   for (size_t k = 0; k < v.n; ++k) {
@@ -131,6 +132,9 @@ py::dict solve(const std::filesystem::path& model, const Dirs& dirs, std::option
   if (pixel && !(*pixel > 0.0 && std::isfinite(*pixel))) throw InputError("pixel: must be a positive number (model units)");
   if (tolerance && !(*tolerance > 0.0 && std::isfinite(*tolerance))) throw InputError("tolerance: must be a positive number");
   if (max_depth && *max_depth < 0) throw InputError("max_depth: must be >= 0");
+  if (bounces && (*bounces < 0 || *bounces > 16)) throw InputError("bounces: expected an integer from 0 to 16");
+  if (diffuse_samples && (*diffuse_samples < 0 || *diffuse_samples > 1024))
+    throw InputError("diffuse_samples: expected an integer from 0 to 1024");
   std::optional<SolverMethod> how;
   if (method && !(how = solver_method_from_string(*method)))
     throw InputError("method: expected 'auto', 'first-hit' or 'exact-sum', got '" + *method + "'");
@@ -144,11 +148,13 @@ py::dict solve(const std::filesystem::path& model, const Dirs& dirs, std::option
     over.tolerance = tolerance;
     over.max_depth = max_depth;
     over.method = how;
+    over.bounces = bounces;
+    over.diffuse_samples = diffuse_samples;
     const Solver solver(geometry, settings_from_model(geometry.spec, over));
     for (size_t k = 0; k < v.n; ++k) results[k] = solver.solve(d[k]);
   }
   py::array_t<double> sf = vectors(v), st = vectors(v), df = vectors(v), dt = vectors(v), errors = vectors(v, 4);
-  py::array_t<double> lit = scalars(v);
+  py::array_t<double> lit = scalars(v), energy = vectors(v, 4);
   const std::vector<py::ssize_t> shape = v.single ? std::vector<py::ssize_t>{} : std::vector<py::ssize_t>{py::ssize_t(v.n)};
   py::array_t<uint64_t> rays(shape);
   py::array_t<uint32_t> deepest(shape);
@@ -172,6 +178,9 @@ py::dict solve(const std::filesystem::path& model, const Dirs& dirs, std::option
     pe[4 * k + 1] = r.err_srp_torque;
     pe[4 * k + 2] = r.err_drag_force;
     pe[4 * k + 3] = r.err_drag_torque;
+    const EnergyBudget& e = r.energy;
+    double* pn = energy.mutable_data() + 4 * k;
+    pn[0] = e.retained, pn[1] = e.reflected_escaped, pn[2] = e.emitted_escaped, pn[3] = e.in_flight;
   }
   py::dict out;
   out["srp_force"] = sf;
@@ -181,6 +190,7 @@ py::dict solve(const std::filesystem::path& model, const Dirs& dirs, std::option
   out["lit_area"] = lit;
   out["rays"] = rays;
   out["errors"] = errors;
+  out["energy"] = energy;  // retained, reflected_escaped, emitted_escaped, in_flight (docs/physics.md)
   out["deepest_stack"] = deepest;
   out["tolerance_met"] = met;
   // The ray method each direction used (docs/solver.md, "Two ray methods"): a string, or a list of them.
@@ -260,6 +270,7 @@ PYBIND11_MODULE(facetray, m) {
 
   m.def("solve", &solve, py::arg("model_path"), py::arg("dirs"), py::arg("pixel") = py::none(),
         py::arg("tolerance") = py::none(), py::arg("max_depth") = py::none(), py::arg("method") = py::none(),
+        py::arg("bounces") = py::none(), py::arg("diffuse_samples") = py::none(),
         "Ray-trace a model for each direction (as `facetray solve`); dict of numpy arrays: srp_force, "
-        "srp_torque, drag_force, drag_torque, lit_area, rays, errors");
+        "srp_torque, drag_force, drag_torque, lit_area, rays, errors, energy");
 }

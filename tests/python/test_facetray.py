@@ -250,6 +250,28 @@ def test_solve_equals_cli_solve():
 
 
 @needs_cli
+def test_solve_with_bounces_equals_cli_solve():
+    # Reflections followed on: the Python call and `facetray solve --bounces` give the same numbers, and the
+    # energy fractions (docs/physics.md, "Energy bookkeeping") add up to 1.
+    model = DATA / "models" / "demo-sat.toml"
+    dirs = unit_dirs(3, 11)
+    args = ["solve", model, "--json", "--pixel", "0.05", "--bounces", "2", "--diffuse-samples", "4"]
+    for d in dirs:
+        args += ["--dir", "%.17g,%.17g,%.17g" % tuple(d)]
+    r = cli(*args)
+    assert r.returncode == 0, r.stderr
+    res = json.loads(r.stdout)["results"]
+    out = facetray.solve(model, dirs, pixel=0.05, bounces=2, diffuse_samples=4)
+    np.testing.assert_allclose(out["srp_force"], [x["srp"]["force"] for x in res], rtol=1e-12, atol=1e-14)
+    keys = ("retained", "reflected_escaped", "emitted_escaped", "in_flight")
+    np.testing.assert_allclose(out["energy"], [[x["energy"][k] for k in keys] for x in res], rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(out["energy"].sum(axis=1), 1.0, rtol=0, atol=1e-12)
+    assert out["method"] == ["first-hit"] * len(dirs)
+    with pytest.raises(facetray.InputError, match="bounces"):
+        facetray.solve(model, dirs, bounces=17)
+
+
+@needs_cli
 def test_built_table_equals_cli_and_recombines(built_table, tmp_path):
     t = facetray.Table(built_table)
     dirs = unit_dirs(100, 7)

@@ -36,8 +36,47 @@ struct Landing {
   double t = 0.0;
 };
 
-Landing first_surface(const Scene& scene, const Eigen::Vector3d& o, const Eigen::Vector3d& d, float tfar,
-                      float layer) {
+// The first-layer filter of the primary pass (rays::collect_first_layer), less the surface the ray leaves: a hit
+// less than one layer above that surface's plane (height t (d . n0)) that is coplanar with it (the face itself,
+// its neighbours, coincident twins) or seen from behind (a convex neighbour, reached only by the float error of
+// the start). A wall standing on the surface is still met however close to its foot. A start offset instead would
+// have to exceed the float error of the hit point, and CAD meshes carry real gaps smaller than that (Aquarius:
+// strips 35 um over its deck), and walls that rays would slip into at their foot.
+struct LeavingContext {
+  RTCIntersectContext ctx;
+  rays::RayHits* hits;
+  const Geometry* g;
+  Eigen::Vector3d n0, d;
+  float layer;    // along the ray: hits within it of the nearest lie on one surface layer
+  float rise;     // d . n0 > 0: height gained per unit t above the plane left
+  float nearest;
+};
+
+void collect_leaving(const RTCFilterFunctionNArguments* args) {
+  auto* cc = reinterpret_cast<LeavingContext*>(args->context);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] != -1) continue;
+    const float t = RTCRayN_tfar(args->ray, args->N, i);
+    const uint32_t prim = RTCHitN_primID(args->hit, args->N, i);
+    if (t * cc->rise < cc->layer) {
+      const Eigen::Vector3d n = cc->g->normal(prim);
+      if (n.dot(cc->d) > 0.0 || std::abs(n.dot(cc->n0)) > 1.0 - 1e-9) {
+        args->valid[i] = 0;  // the surface being left: traversal goes on
+        continue;
+      }
+    }
+    if (t <= cc->nearest + cc->layer) {
+      const float u = RTCHitN_u(args->hit, args->N, i), v = RTCHitN_v(args->hit, args->N, i);
+      const bool edge = std::min({u, v, 1.0f - u - v}) < rays::kEdgeBarycentric;
+      cc->hits->h.push_back({t, prim, edge});
+      cc->nearest = std::min(cc->nearest, t);
+    }
+    RTCRayN_tfar(args->ray, args->N, i) = cc->nearest + cc->layer;
+  }
+}
+
+Landing first_surface(const Scene& scene, const Eigen::Vector3d& o, const Eigen::Vector3d& n0,
+                      const Eigen::Vector3d& d, float tfar, float layer) {
   thread_local rays::RayHits hits;
   hits.h.clear();
   alignas(16) RTCRayHit rh;
@@ -55,13 +94,17 @@ Landing first_surface(const Scene& scene, const Eigen::Vector3d& o, const Eigen:
   rh.ray.flags = 0;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-  rays::LayerContext cc;
+  LeavingContext cc;
   rtcInitIntersectContext(&cc.ctx);
   cc.ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-  cc.ctx.filter = rays::collect_first_layer;
+  cc.ctx.filter = collect_leaving;
   cc.hits = &hits;
+  cc.g = &scene.geometry();
+  cc.n0 = n0;
+  cc.d = d;
   cc.layer = layer * 1.001f;
-  cc.nearest[0] = tfar;
+  cc.rise = float(std::max(d.dot(n0), 1e-9));
+  cc.nearest = tfar;
   rtcIntersect1(scene.get(), &cc.ctx, &rh);
   Landing out;
   if (hits.h.empty()) return out;
@@ -91,7 +134,6 @@ uint64_t surface_signature(const Geometry& g, uint32_t prim, const Eigen::Vector
 LightChains::LightChains(const Scene& scene, ChainSettings settings) : scene_(scene), settings_(settings) {
   const double radius = scene.radius() * (1.0 + 1e-6) + 1e-9;  // as rays::make_frame
   layer_ = 1e-6 * (radius + scene.centre().norm());
-  offset_ = 4.0 * layer_;
   tfar_ = float(4.0 * radius);
 }
 
@@ -120,7 +162,7 @@ void LightChains::leave(const Hop& hop, uint64_t seed, Sink& out, uint64_t* spec
   const double specular = m.specular * hop.power;
   if (specular > 0.0) {
     vals[Accumulator::kInFlight] -= specular;
-    arrive(hop.x + offset_ * hop.n, physics::specular_direction(hop.d_in, hop.n), specular, 0.0, hop.depth + 1,
+    arrive(hop.x, hop.n, physics::specular_direction(hop.d_in, hop.n), specular, 0.0, hop.depth + 1,
            rays::mix(seed ^ 0x1), out, specular_sig);
   } else if (specular_sig) {
     *specular_sig = rays::mix(*specular_sig ^ 0xab5);
@@ -130,11 +172,12 @@ void LightChains::leave(const Hop& hop, uint64_t seed, Sink& out, uint64_t* spec
   if (hop.emission.other > 0.0) lambertian(hop, true, 0.0, absorbed * hop.emission.other, rays::mix(seed ^ 0x3), out);
 }
 
-void LightChains::arrive(const Eigen::Vector3d& origin, const Eigen::Vector3d& d, double reflected, double emitted,
+void LightChains::arrive(const Eigen::Vector3d& origin, const Eigen::Vector3d& n0, const Eigen::Vector3d& d,
+                         double reflected, double emitted,
                          int depth, uint64_t seed, Sink& out, uint64_t* specular_sig) const {
   const Geometry& g = scene_.geometry();
   double* vals = out.vals;
-  const Landing l = first_surface(scene_, origin, d, tfar_, float(layer_));
+  const Landing l = first_surface(scene_, origin, n0, d, tfar_, float(layer_));
   ++out.rays;
   const double power = reflected + emitted;
   if (l.kind == Landing::escaped) {
@@ -191,7 +234,7 @@ void LightChains::lambertian(const Hop& hop, bool back, double reflected, double
     const Eigen::Vector3d d = cos_t * n + sin_t * (std::cos(phi) * u + std::sin(phi) * w);
     double before[7];
     for (int q = 0; q < 7; ++q) before[q] = vals[kTracked[q]];
-    arrive(hop.x + offset_ * n, d, reflected / count, emitted / count, hop.depth + 1, rays::mix(sj), out, nullptr);
+    arrive(hop.x, n, d, reflected / count, emitted / count, hop.depth + 1, rays::mix(sj), out, nullptr);
     double delta[7];
     for (int q = 0; q < 7; ++q) {
       delta[q] = vals[kTracked[q]] - before[q];

@@ -40,14 +40,14 @@ class LightChains {
     uint64_t rays = 0;
   };
   void leave(const Hop& hop, uint64_t seed, Sink& out, uint64_t* specular_sig) const;
-  // A secondary ray from origin along d carrying reflected + emitted power (kept apart only for escapes).
-  void arrive(const Eigen::Vector3d& origin, const Eigen::Vector3d& d, double reflected, double emitted, int depth,
-              uint64_t seed, Sink& out, uint64_t* specular_sig) const;
+  // A secondary ray from origin, on a side of normal n0, along d (d . n0 > 0), carrying reflected + emitted power
+  // (kept apart only for escapes).
+  void arrive(const Eigen::Vector3d& origin, const Eigen::Vector3d& n0, const Eigen::Vector3d& d, double reflected,
+              double emitted, int depth, uint64_t seed, Sink& out, uint64_t* specular_sig) const;
   void lambertian(const Hop& hop, bool back, double reflected, double emitted, uint64_t seed, Sink& out) const;
 
   const Scene& scene_;
   ChainSettings settings_;
-  double offset_ = 0.0;  // m: secondary rays start this far off their surface (4 x the pass's layer thickness)
   double layer_ = 0.0;   // m: hits this close along a ray lie on one surface layer (coincident faces)
   float tfar_ = 0.0f;
 };

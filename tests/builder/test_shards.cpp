@@ -191,6 +191,34 @@ TEST(Merge, ThreeShardsGiveTheOneProcessTableOnEveryRealModel) {
   }
 }
 
+// Reflections followed on: the diffuse samples are seeded per grid node and cell, never per thread, so the
+// contract holds for them too (docs/physics.md, "Error bars").
+TEST(Merge, ReflectionTablesAreTheSameBytesForAnyShardAndThreadCount) {
+  for (const char* name : {"lro", "sample"}) {
+    TempDir dir(std::string("merge-bounces-") + name);
+    const Geometry g = fixtures::real_mesh(name);
+    SolverSettings s = coarse(g);
+    s.pixel = 0.5 * g.bbox().diagonal().norm() / 64.0;  // coarse: the chains multiply each ray's cost
+    s.bounces = 2;
+    s.diffuse_samples = 4;
+    const Grid grid = grid_of(30, 30);
+    ASSERT_TRUE(build(g, s, grid, dir / "one.exr", {}, 1).complete);
+    ASSERT_TRUE(build(g, s, grid, dir / "two.exr", {}, 2).complete);
+    EXPECT_TRUE(read_bytes(dir / "two.exr") == read_bytes(dir / "one.exr")) << name;
+    std::vector<fs::path> parts;
+    for (uint32_t k = 0; k < 3; ++k) {
+      parts.push_back(dir / ("part-" + std::to_string(k) + ".exr"));
+      ASSERT_TRUE(build(g, s, grid, parts.back(), {k, 3}, int(k % 2) + 1).complete);
+    }
+    merge_shards(parts, dir / "merged.exr");
+    EXPECT_TRUE(read_bytes(dir / "merged.exr") == read_bytes(dir / "one.exr")) << name;
+    // The chains did something: the table differs from the classic law's.
+    s.bounces = 0;
+    ASSERT_TRUE(build(g, s, grid, dir / "classic.exr", {}, 2).complete);
+    EXPECT_FALSE(read_bytes(dir / "classic.exr") == read_bytes(dir / "one.exr")) << name;
+  }
+}
+
 class MergeRefusals : public ::testing::Test {
  protected:
   void SetUp() override {

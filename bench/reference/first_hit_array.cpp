@@ -31,10 +31,21 @@ struct Acc {
   Eigen::Vector3d srp_f = Eigen::Vector3d::Zero(), srp_t = Eigen::Vector3d::Zero();
   Eigen::Vector3d drag_f = Eigen::Vector3d::Zero(), drag_t = Eigen::Vector3d::Zero();
   uint64_t rays = 0;
+  // Mirror-ray landings by depth (index k - 1), kept apart so that srp_f stays the classic sum bit for bit.
+  std::array<Eigen::Vector3d, FirstHitArray::kMaxSpecularBounces> bounce_f, bounce_t;
+  double escaped = 0, bounce_unexposed = 0, in_flight = 0;
+  uint64_t bounce_rays = 0;
+  Acc() {
+    for (auto& x : bounce_f) x.setZero();
+    for (auto& x : bounce_t) x.setZero();
+  }
   void add(const Acc& o) {
     silhouette += o.silhouette, lit += o.lit, unexposed += o.unexposed;
     srp_f += o.srp_f, srp_t += o.srp_t, drag_f += o.drag_f, drag_t += o.drag_t;
     rays += o.rays;
+    for (size_t k = 0; k < bounce_f.size(); ++k) bounce_f[k] += o.bounce_f[k], bounce_t[k] += o.bounce_t[k];
+    escaped += o.escaped, bounce_unexposed += o.bounce_unexposed, in_flight += o.in_flight;
+    bounce_rays += o.bounce_rays;
   }
 };
 
@@ -149,13 +160,15 @@ FirstHitArray& FirstHitArray::operator=(FirstHitArray&& o) noexcept {
 }
 
 FirstHitResult FirstHitArray::trace(const Eigen::Vector3d& dir_in, double pixel, const DragStream& drag,
-                                    bool parallel, uint64_t jitter_seed) const {
+                                    bool parallel, uint64_t jitter_seed, int specular_bounces) const {
   if (!dir_in.allFinite() || dir_in.norm() == 0) throw std::invalid_argument("trace: dir must be finite and non-zero");
   if (!std::isfinite(pixel) || !(pixel > 0)) throw std::invalid_argument("trace: pixel must be finite and > 0");
   const bool sentman = drag.law == DragLaw::sentman;
   if (sentman && !(std::isfinite(drag.speed_ratio) && drag.speed_ratio > 0 && std::isfinite(drag.temperature) &&
                    drag.temperature > 0))
     throw std::invalid_argument("trace: Sentman needs a finite speed_ratio > 0 and temperature > 0");
+  if (specular_bounces < 0 || specular_bounces > kMaxSpecularBounces)
+    throw std::invalid_argument("trace: specular_bounces must be 0 to " + std::to_string(kMaxSpecularBounces));
   if (!scene_) throw std::logic_error("trace: moved-from FirstHitArray");
   const double half = radius_ / pixel;
   if (!(half <= 1e6)) throw std::invalid_argument("trace: pixel too small (more than 2^31 rays)");
@@ -188,9 +201,52 @@ FirstHitResult FirstHitArray::trace(const Eigen::Vector3d& dir_in, double pixel,
   if (sentman)
     for (size_t i = 0; i < materials_.size(); ++i) vr[i] = vr_over_v(materials_[i], drag);
   const double a = pixel * pixel;
+  // Mirror rays start this far off their surface, between two failures measured on Aquarius (R + |centre| =
+  // 9.9 m): at 3e-7 float rounding of the hit point lets rays hit their own surface; at 1e-5 (0.1 mm) they start
+  // beyond thin layers above lit faces there and skip them. 1e-6 to 4e-6 agree to the pixel error.
+  const double lift = 2e-6 * (radius_ + centre_.norm());
+
+  // Follows the mirror ray of a lit side (unit normal n toward the light) at x lit by light travelling along din
+  // with `power` (m^2 per unit P), for up to specular_bounces landings.
+  auto reflect = [&](Acc& acc, RTCIntersectContext& ctx, Eigen::Vector3d x, Eigen::Vector3d n, Eigen::Vector3d din,
+                     double power) {
+    for (int k = 0; k < specular_bounces && power > 0; ++k) {
+      const Eigen::Vector3d r = din - 2.0 * din.dot(n) * n;
+      const Eigen::Vector3d o = x + lift * n;
+      alignas(16) RTCRayHit rh;
+      rh.ray.org_x = float(o.x()), rh.ray.org_y = float(o.y()), rh.ray.org_z = float(o.z());
+      rh.ray.dir_x = float(r.x()), rh.ray.dir_y = float(r.y()), rh.ray.dir_z = float(r.z());
+      rh.ray.tnear = 0.0f, rh.ray.tfar = std::numeric_limits<float>::infinity();
+      rh.ray.time = 0.0f, rh.ray.mask = 0xFFFFFFFFu, rh.ray.id = 0, rh.ray.flags = 0;
+      rh.hit.geomID = RTC_INVALID_GEOMETRY_ID, rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+      rtcIntersect1(scene_, &ctx, &rh);
+      ++acc.bounce_rays;
+      if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+        acc.escaped += power;
+        return;
+      }
+      const Side& f = tri_[rh.hit.primID];
+      const double c0 = -f.normal.dot(r);  // as for a primary: the side whose normal faces where the light came from
+      const bool front = c0 > 0;
+      if (!front && !f.two_sided) {
+        acc.bounce_unexposed += power;
+        return;
+      }
+      n = front ? f.normal : Eigen::Vector3d(-f.normal);
+      const double c = front ? c0 : -c0;
+      const Material& mat = materials_[front ? f.front : f.back];
+      x = o + double(rh.ray.tfar) * r;
+      const Eigen::Vector3d fs =
+          -power * ((1.0 - mat.specular) * (-r) + (2.0 * mat.specular * c + 2.0 / 3.0 * mat.diffuse) * n);
+      acc.bounce_f[k] += fs, acc.bounce_t[k] += (x - reference_).cross(fs);
+      power *= mat.specular;
+      din = r;
+    }
+    acc.in_flight += power;
+  };
 
   // Adds one first hit of weight a (projected area) to acc.
-  auto shade = [&](Acc& acc, uint32_t prim, const Eigen::Vector3d& hit) {
+  auto shade = [&](Acc& acc, RTCIntersectContext& ctx1, uint32_t prim, const Eigen::Vector3d& hit) {
     const Side& f = tri_[prim];
     const double c0 = f.normal.dot(d);
     const bool front = c0 > 0;  // the ray travels along -d, so it meets the side whose normal faces d
@@ -208,6 +264,7 @@ FirstHitResult FirstHitArray::trace(const Eigen::Vector3d& dir_in, double pixel,
     // Classic facet law on projected area a (Wertz 1978; Montenbruck & Gill 2000, eq. 3.76).
     const Eigen::Vector3d fs = -a * ((1.0 - mat.specular) * d + (2.0 * mat.specular * c + 2.0 / 3.0 * mat.diffuse) * n);
     acc.srp_f += fs, acc.srp_t += arm.cross(fs);
+    if (specular_bounces > 0 && mat.specular > 0) reflect(acc, ctx1, hit, n, -d, a * mat.specular);
     Eigen::Vector3d fd = Eigen::Vector3d::Zero();
     switch (drag.law) {
       case DragLaw::flat_plate: fd = -mat.drag_cd * a * d; break;
@@ -225,6 +282,9 @@ FirstHitResult FirstHitArray::trace(const Eigen::Vector3d& dir_in, double pixel,
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    RTCIntersectContext ctx1;  // mirror rays go every way
+    rtcInitIntersectContext(&ctx1);
+    ctx1.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
     alignas(64) RTCRayHit16 rh;
     alignas(64) int valid[16];
     double ox[16], oy[16];
@@ -255,7 +315,7 @@ FirstHitResult FirstHitArray::trace(const Eigen::Vector3d& dir_in, double pixel,
           for (int k = 0; k < 16; ++k) {
             if (!valid[k] || rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) continue;
             const Eigen::Vector3d o = base + ox[k] * u + oy[k] * v;
-            shade(tile, rh.hit.primID[k], o - double(rh.ray.tfar[k]) * d);
+            shade(tile, ctx1, rh.hit.primID[k], o - double(rh.ray.tfar[k]) * d);
           }
         }
       row.add(tile);
@@ -289,6 +349,15 @@ FirstHitResult FirstHitArray::trace(const Eigen::Vector3d& dir_in, double pixel,
   r.drag = {sum.drag_f, sum.drag_t};
   r.rays = sum.rays;
   r.pixel = pixel;
+  if (specular_bounces > 0) {
+    r.srp_bounce.resize(size_t(specular_bounces));
+    for (int k = 0; k < specular_bounces; ++k) {
+      r.srp_bounce[k] = {sum.bounce_f[k], sum.bounce_t[k]};
+      r.srp.force += sum.bounce_f[k], r.srp.torque += sum.bounce_t[k];
+    }
+    r.bounce_rays = sum.bounce_rays;
+    r.bounce_escaped = sum.escaped, r.bounce_unexposed = sum.bounce_unexposed, r.bounce_in_flight = sum.in_flight;
+  }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }

@@ -32,9 +32,17 @@ struct FirstHitResult {
   double lit = 0;         // m^2, pixels whose first hit is an exposed side
   double unexposed = 0;   // m^2, pixels whose first hit is the back of a one-sided triangle (no force)
   Wrench6 srp, drag;
-  uint64_t rays = 0;
+  uint64_t rays = 0;   // primary rays (bounce_rays apart)
   double seconds = 0;  // wall time of trace()
   double pixel = 0;    // m
+  // specular_bounces > 0 only. Powers are per unit P (m^2), as the projected areas above are for the primaries.
+  // srp_bounce[k - 1]: what the landings k mirror rays after the primary hit add; srp includes all of them, so the
+  // SRP of N' < N bounces is srp minus srp_bounce[N'..N-1] (each landing's own reflection escapes by its law).
+  std::vector<Wrench6> srp_bounce;
+  uint64_t bounce_rays = 0;
+  double bounce_escaped = 0;    // specular light seen to leave the spacecraft
+  double bounce_unexposed = 0;  // stopped by the back of a one-sided triangle: no force, as for a primary ray
+  double bounce_in_flight = 0;  // leaving the last landing, unfollowed (escapes by the facet law)
 };
 
 class FirstHitArray {
@@ -58,8 +66,13 @@ class FirstHitArray {
   // jitter_seed 0 casts at pixel centres (the classic method); any other seed casts each pixel's ray at a random
   // point inside it (stratified sampling: unbiased, free of the aliasing of centres against mesh edges, and two
   // seeds measure its own error).
+  // specular_bounces N (0 to kMaxSpecularBounces; 0 = the classic first-hit array, bit for bit): from each lit
+  // first hit a mirror ray carries rho_s times the power on, up to N rays; each side it lands on (chosen as for a
+  // primary ray; the back of a one-sided triangle stops it with no force) applies the same facet law to that beam.
+  // Diffuse light always escapes analytically (no samples). Mirror rays start 2e-6 (R + |centre|) off their surface.
   FirstHitResult trace(const Eigen::Vector3d& dir, double pixel, const DragStream& drag = {}, bool parallel = true,
-                       uint64_t jitter_seed = 0) const;
+                       uint64_t jitter_seed = 0, int specular_bounces = 0) const;
+  static constexpr int kMaxSpecularBounces = 16;
 
  private:
   struct Side {

@@ -11,6 +11,7 @@
 
 #include "geometry/geometry.hpp"
 #include "solver/solver.hpp"
+#include "chain_fixtures.hpp"
 #include "solver_fixtures.hpp"
 #include "tables/input_error.hpp"
 
@@ -18,18 +19,12 @@ using namespace facetray;
 namespace fx = facetray::fixtures;
 using fx::Mesh;
 using Eigen::Vector3d;
+using fx::chains;
+using fx::energy_sum;
 
 namespace {
 
 const double kSqrt2 = std::numbers::sqrt2, kSqrt3 = std::numbers::sqrt3;
-
-SolverSettings chains(int bounces, int diffuse_samples, SolverMethod method = SolverMethod::automatic) {
-  SolverSettings s;
-  s.bounces = bounces;
-  s.diffuse_samples = diffuse_samples;
-  s.method = method;
-  return s;
-}
 
 struct Part {
   std::string name;
@@ -54,8 +49,6 @@ std::filesystem::path write_model(const std::string& name, const std::string& ma
 
 const char* const kMirror = "[materials.mirror]\nspecular = 1.0\ndiffuse = 0.0\n";
 const char* const kBlack = "[materials.black]\nspecular = 0.0\ndiffuse = 0.0\n";
-
-double energy_sum(const EnergyBudget& e) { return e.retained + e.reflected_escaped + e.emitted_escaped + e.in_flight; }
 
 // Howell, "A Catalog of Radiation Heat Transfer Configuration Factors", C-14: two rectangles of common length l
 // sharing an edge at 90 deg, from the one of width w (W = w/l) to the one of height h (H = h/l).

@@ -12,22 +12,17 @@
 #include "geometry/geometry.hpp"
 #include "real_models.hpp"
 #include "solver/solver.hpp"
+#include "chain_fixtures.hpp"
 #include "solver_fixtures.hpp"
 #include "tables/input_error.hpp"
 
 using namespace facetray;
 namespace fx = facetray::fixtures;
 using Eigen::Vector3d;
+using fx::chains;
+using fx::energy_sum;
 
 namespace {
-
-SolverSettings chains(int bounces, int diffuse_samples, SolverMethod method = SolverMethod::automatic) {
-  SolverSettings s;
-  s.bounces = bounces;
-  s.diffuse_samples = diffuse_samples;
-  s.method = method;
-  return s;
-}
 
 // The three ways one model is solved here: exact sum (automatic on a plate), first-hit, and followed light.
 std::vector<std::pair<std::string, SolverSettings>> three_settings() {
@@ -35,8 +30,6 @@ std::vector<std::pair<std::string, SolverSettings>> three_settings() {
           {"bounces 0 first-hit", chains(0, 0, SolverMethod::first_hit)},
           {"bounces 1 diffuse 8", chains(1, 8)}};
 }
-
-double energy_sum(const EnergyBudget& e) { return e.retained + e.reflected_escaped + e.emitted_escaped + e.in_flight; }
 
 // Wertz (1978) facet law plus the recoil of the absorbed power re-emitted as a Lambertian emitter, -(2/3) P n
 // per side (Milani, Nobili & Farinella 1987, sec. 3.2): `net` = own - other side's share of the emission.

@@ -81,12 +81,22 @@ std::vector<SideGroup> group_exposed_sides(const Geometry& g) {
   return groups;
 }
 
+namespace {
+
+// A lit side's SRP force: the facet law, plus the re-emission of what it absorbs. Linear in rho_s and rho_d.
+Eigen::Vector3d side_srp(const Eigen::Vector3d& S, const Eigen::Vector3d& n, double c, double power, double rho_s,
+                         double rho_d, Emission e) {
+  Eigen::Vector3d f = physics::srp_facet(S, n, c, power, rho_s, rho_d);
+  if (e.any()) f += physics::thermal_reemission(n, c, power, rho_s, rho_d, e.own, e.other);
+  return f;
+}
+
+}  // namespace
+
 void add_light(double* acc, const Eigen::Vector3d& S, const Eigen::Vector3d& n, double c, double power,
                const Eigen::Vector3d& arm, const Material& mat, Emission e, double sign) {
   using A = Accumulator;
-  Eigen::Vector3d f = physics::srp_facet(S, n, c, power, mat.specular, mat.diffuse);
-  if (e.any()) f += physics::thermal_reemission(n, c, power, mat.specular, mat.diffuse, e.own, e.other);
-  add_wrench(acc, A::kSrpF, arm, f, sign);
+  add_wrench(acc, A::kSrpF, arm, side_srp(S, n, c, power, mat.specular, mat.diffuse, e), sign);
   const double absorbed = (1.0 - mat.specular - mat.diffuse) * power;
   const double emitted = absorbed * (e.own + e.other);
   acc[A::kRetained] += sign * (absorbed - emitted);
@@ -105,11 +115,7 @@ void add_side(double* acc, bool basis, const Eigen::Vector3d& dir, const Eigen::
     if (basis) {
       // The SRP law is linear in rho_s and rho_d (re-emission of the absorbed 1 - rho_s - rho_d too), and
       // flat-plate drag in C_D: store each term (docs/physics.md).
-      auto law = [&](double rs, double rd) {
-        Eigen::Vector3d f = physics::srp_facet(dir, n, c, a_proj, rs, rd);
-        if (e.any()) f += physics::thermal_reemission(n, c, a_proj, rs, rd, e.own, e.other);
-        return f;
-      };
+      auto law = [&](double rs, double rd) { return side_srp(dir, n, c, a_proj, rs, rd, e); };
       const int base = A::kBase + A::kPerMaterial * material_id;
       const Eigen::Vector3d absorb = law(0.0, 0.0);
       put(base + 0, absorb);

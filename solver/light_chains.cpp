@@ -65,13 +65,8 @@ void collect_leaving(const RTCFilterFunctionNArguments* args) {
         continue;
       }
     }
-    if (t <= cc->nearest + cc->layer) {
-      const float u = RTCHitN_u(args->hit, args->N, i), v = RTCHitN_v(args->hit, args->N, i);
-      const bool edge = std::min({u, v, 1.0f - u - v}) < rays::kEdgeBarycentric;
-      cc->hits->h.push_back({t, prim, edge});
-      cc->nearest = std::min(cc->nearest, t);
-    }
-    RTCRayN_tfar(args->ray, args->N, i) = cc->nearest + cc->layer;
+    RTCRayN_tfar(args->ray, args->N, i) = rays::keep_first_layer(
+        *cc->hits, cc->nearest, cc->layer, t, prim, RTCHitN_u(args->hit, args->N, i), RTCHitN_v(args->hit, args->N, i));
   }
 }
 
@@ -132,20 +127,19 @@ uint64_t surface_signature(const Geometry& g, uint32_t prim, const Eigen::Vector
 }  // namespace
 
 LightChains::LightChains(const Scene& scene, ChainSettings settings) : scene_(scene), settings_(settings) {
-  const double radius = scene.radius() * (1.0 + 1e-6) + 1e-9;  // as rays::make_frame
-  layer_ = 1e-6 * (radius + scene.centre().norm());
-  tfar_ = float(4.0 * radius);
+  layer_ = rays::layer_thickness(scene);
+  tfar_ = float(4.0 * (scene.radius() * (1.0 + 1e-6) + 1e-9));  // as rays::make_frame: the whole scene
 }
 
-uint64_t LightChains::trace(const Eigen::Vector3d& x, uint32_t prim, bool front, const Eigen::Vector3d& S,
-                            uint64_t seed, double cell_area, double* vals, uint64_t& rays) const {
-  const Geometry& g = scene_.geometry();
+uint64_t LightChains::trace(const Eigen::Vector3d& x, const Eigen::Vector3d& n, const Material& mat, Emission e,
+                            const Eigen::Vector3d& S, uint64_t seed, double cell_area, double* vals,
+                            uint64_t& rays) const {
   Hop h;
   h.x = x;
-  h.n = front ? g.normal(prim) : Eigen::Vector3d(-g.normal(prim));
+  h.n = n;
   h.d_in = -S;
-  h.mat = &g.spec.materials[front ? g.front_material[prim] : g.back_material(prim)];
-  h.emission = side_emission(g, prim, front);
+  h.mat = &mat;
+  h.emission = e;
   h.cell_area = cell_area;
   uint64_t sig = 0x5ec0dULL;
   Sink out{vals};

@@ -10,6 +10,7 @@
 #include <cstdint>
 
 #include "geometry/scene.hpp"
+#include "solver/exposed_sides.hpp"
 
 namespace facetray {
 
@@ -22,14 +23,14 @@ class LightChains {
  public:
   LightChains(const Scene& scene, ChainSettings settings);
 
-  // A primary ray of the pass (per unit projected area) lit side `front` of triangle `prim` at x, arriving from
-  // S (unit, toward the Sun). The caller has applied that side's own law (add_side); this adds what its
+  // A primary ray of the pass (per unit projected area) lit, at x, a side of unit normal n (toward the Sun S),
+  // material mat and emission e. The caller has applied that side's own law (add_side); this adds what its
   // reflected and emitted light does next: forces, torques and energy moved out of Accumulator::kInFlight, and
   // the diffuse samples' variance times cell_area. `seed` fixes every sample (per grid node and cell, never per
   // thread). Returns a signature of where the specular path went (for the pass's refinement); nonzero. `rays`
   // counts the secondary rays cast.
-  uint64_t trace(const Eigen::Vector3d& x, uint32_t prim, bool front, const Eigen::Vector3d& S, uint64_t seed,
-                 double cell_area, double* vals, uint64_t& rays) const;
+  uint64_t trace(const Eigen::Vector3d& x, const Eigen::Vector3d& n, const Material& mat, Emission e,
+                 const Eigen::Vector3d& S, uint64_t seed, double cell_area, double* vals, uint64_t& rays) const;
 
   const ChainSettings& settings() const { return settings_; }
 

@@ -25,15 +25,10 @@ void collect_first_layer(const RTCFilterFunctionNArguments* args) {
     if (args->valid[i] != -1) continue;
     const unsigned id = RTCRayN_id(args->ray, args->N, i);
     const float t = RTCRayN_tfar(args->ray, args->N, i);  // the candidate's distance while the filter runs
-    float& nearest = cc->nearest[id];
-    if (t <= nearest + cc->layer) {
-      const float u = RTCHitN_u(args->hit, args->N, i), v = RTCHitN_v(args->hit, args->N, i);
-      const bool edge = std::min({u, v, 1.0f - u - v}) < kEdgeBarycentric;
-      cc->hits[id].h.push_back({t, RTCHitN_primID(args->hit, args->N, i), edge});
-      nearest = std::min(nearest, t);
-    }
     // Accepted, with the far end one layer behind the nearest hit: only that layer's faces are still reported.
-    RTCRayN_tfar(args->ray, args->N, i) = nearest + cc->layer;
+    RTCRayN_tfar(args->ray, args->N, i) =
+        keep_first_layer(cc->hits[id], cc->nearest[id], cc->layer, t, RTCHitN_primID(args->hit, args->N, i),
+                         RTCHitN_u(args->hit, args->N, i), RTCHitN_v(args->hit, args->N, i));
   }
 }
 
@@ -61,12 +56,15 @@ Frame make_frame(const Scene& scene, const Eigen::Vector3d& dir, double pixel, u
   f.n = std::max(1, int(std::ceil(2.0 * f.radius / pixel)));
   f.tiles_x = (f.n + kTile - 1) / kTile;
   f.half = 0.5 * f.n * pixel;
-  // Float t has ~2.4e-7 (R + |centre|) of round-off at the launch distance: coincident faces land within this.
-  f.layer_t = 1e-6 * (f.radius + scene.centre().norm());
+  f.layer_t = layer_thickness(scene);
   uint64_t dbits[3];
   for (int i = 0; i < 3; ++i) std::memcpy(&dbits[i], &f.dir[i], sizeof(double));
   f.seed = mix(seed ^ mix(dbits[0] ^ mix(dbits[1] ^ mix(dbits[2]))));
   return f;
+}
+
+double layer_thickness(const Scene& scene) {
+  return 1e-6 * (scene.radius() * (1.0 + 1e-6) + 1e-9 + scene.centre().norm());
 }
 
 bool outside_disc(const Frame& f, const Cell& c) {

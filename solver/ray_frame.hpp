@@ -5,6 +5,7 @@
 #include <embree3/rtcore.h>
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -53,6 +54,16 @@ struct LayerContext {
 };
 void collect_first_layer(const RTCFilterFunctionNArguments* args);
 
+// The rule of every first-layer filter: a candidate at t within `layer` of the nearest seen is recorded (an edge
+// hit when its smallest barycentric is under kEdgeBarycentric); returns the far end the ray keeps, nearest + layer.
+inline float keep_first_layer(RayHits& hits, float& nearest, float layer, float t, uint32_t prim, float u, float v) {
+  if (t <= nearest + layer) {
+    hits.h.push_back({t, prim, std::min({u, v, 1.0f - u - v}) < kEdgeBarycentric});
+    nearest = std::min(nearest, t);
+  }
+  return nearest + layer;
+}
+
 uint64_t mix(uint64_t x);                  // splitmix64 finaliser: decorrelates per-cell jitter seeds
 inline double unit_random(uint64_t h) { return double(h >> 11) * (1.0 / 9007199254740992.0); }
 
@@ -69,6 +80,10 @@ struct Frame {
 };
 
 Frame make_frame(const Scene& scene, const Eigen::Vector3d& dir, double pixel, uint64_t seed);
+
+// Frame::layer_t of any frame of this scene: float t has ~2.4e-7 (R + |centre|) of round-off at the launch
+// distance, so coincident faces land within 1e-6 (R + |centre|) of each other (also the secondary rays' layer).
+double layer_thickness(const Scene& scene);
 
 // Packets (4x4 pixels) per side of the frame's square: the unit of phase 1 and of the footprint mask.
 inline int packets_per_side(const Frame& f) { return (f.n + 3) / 4; }

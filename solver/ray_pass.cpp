@@ -127,11 +127,12 @@ struct Evaluator {
     const uint16_t mat = front ? g.front_material[prim] : g.back_material(prim);
     const double cs = std::max(std::abs(nw.dot(f.dir)), 1e-6);  // grazing: cap 1/c as the correction does
     const Eigen::Vector3d arm = origin - double(h[size_t(lit)].t) * f.dir - g.spec.reference_point;
-    add_side(vals, basis, f.dir, n, cs, 1.0 / cs, arm, g.spec.materials[mat], mat, env, 1.0, emission(prim, front));
+    const Emission e = emission(prim, front);
+    add_side(vals, basis, f.dir, n, cs, 1.0 / cs, arm, g.spec.materials[mat], mat, env, 1.0, e);
     const uint64_t sig = mix((uint64_t(g.component(prim)) << 40) ^ (uint64_t(mat) << 24) ^ normal_bucket(n));
     if (!chains) return sig | 1;
     // Where the reflected image changes (the specular path meets another part) is an edge to refine too.
-    const uint64_t chain = chains->trace(arm + g.spec.reference_point, prim, front, f.dir,
+    const uint64_t chain = chains->trace(arm + g.spec.reference_point, n, g.spec.materials[mat], e, f.dir,
                                          mix(f.seed ^ key ^ 0xc4a1b5ULL), cell_area, vals, secondary);
     return mix(sig ^ chain) | 1;
   }
@@ -255,9 +256,8 @@ RayPassResult ray_pass(const RayPassInput& in) {
   const int k = Accumulator::size(in.basis, g.spec.materials.size());
 
   const Frame f = rays::make_frame(scene, in.dir, in.pixel, in.seed);
-  bool thermal = false;
-  for (const Material& m : g.spec.materials) thermal |= m.thermal == Material::Thermal::equilibrium;
-  const Evaluator eval{g, *in.env, f, in.basis, k, thermal, in.method == RayMethod::first_hit ? in.chains : nullptr};
+  const Evaluator eval{g, *in.env, f, in.basis, k, in.thermal,
+                       in.method == RayMethod::first_hit ? in.chains : nullptr};
   const int n = f.n;
   const size_t tiles = size_t(f.tiles_x) * f.tiles_x;
   std::unique_ptr<PixelArrays> arrays = pool().take();

@@ -38,6 +38,7 @@ struct RayPassInput {
   const physics::DragEnvironment* env = nullptr;
   const Footprint* footprint = nullptr;  // packets it rules out are not cast (they cannot hit); nullptr = all
   const LightChains* chains = nullptr;   // first_hit: reflections and re-emission followed on; nullptr = none
+  bool thermal = false;                  // some material re-emits: side_emission is looked up per lit side
   RayMethod method = RayMethod::shadow_correction;
   Eigen::Vector3d dir;
   double pixel = 0.0;

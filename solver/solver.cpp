@@ -82,6 +82,7 @@ Solver::Solver(const Geometry& geometry, SolverSettings settings)
     throw InputError("[rays] method: \"exact-sum\" cannot follow reflections (bounces > 0): the secondary rays "
                      "start where primary rays light a surface; use \"first-hit\" or \"auto\"");
   check_emissivities(geometry);
+  for (const Material& m : geometry.spec.materials) thermal_ |= m.thermal == Material::Thermal::equilibrium;
   drag_->env = physics::resolve_drag(geometry.spec.drag, geometry.spec.file.string());
   // The BVH build's temporary arrays peak higher than the groups; build it first so the two peaks never add.
   scene_ = std::make_unique<Scene>(geometry);
@@ -118,7 +119,7 @@ void Solver::add_tessellation_error(DirectionResult& r) const {
     drag = std::max(drag, m.drag_cd);
   }
   const double area = geometry_.tessellation_area;
-  const double arm = (scene_->centre() - geometry_.spec.reference_point).norm() + scene_->radius();
+  const double arm = farthest_arm();
   r.tessellation_area = area;
   r.err_srp_force += srp * area;
   r.err_srp_torque += srp * area * arm;
@@ -138,13 +139,16 @@ void Solver::add_energy(const std::vector<double>& total, double var_retained, D
     e.in_flight = total[Accumulator::kInFlight] / lit;
     e.retained_standard_error = std::sqrt(var_retained) / lit;
   }
-  const double arm = (scene_->centre() - geometry_.spec.reference_point).norm() + scene_->radius();
   r.err_srp_force_in_flight = 2.0 * std::max(0.0, total[Accumulator::kInFlight]);
-  r.err_srp_torque_in_flight = r.err_srp_force_in_flight * arm;
+  r.err_srp_torque_in_flight = r.err_srp_force_in_flight * farthest_arm();
   if (settings_.bounces > 0) {
     r.err_srp_force += r.err_srp_force_in_flight;
     r.err_srp_torque += r.err_srp_torque_in_flight;
   }
+}
+
+double Solver::farthest_arm() const {
+  return (scene_->centre() - geometry_.spec.reference_point).norm() + scene_->radius();
 }
 
 double Solver::expected_cost(const Eigen::Vector3d& dir) const { return (*drag_->facing)(dir.normalized()); }
@@ -161,6 +165,7 @@ DirectionResult Solver::solve(const Eigen::Vector3d& dir_in) const {
   in.env = &drag_->env;
   in.footprint = footprint_.get();
   in.chains = chains_.get();
+  in.thermal = thermal_;
   in.dir = dir;
   in.max_depth = settings_.max_depth;
   in.jitter = settings_.jitter;

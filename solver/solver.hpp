@@ -134,6 +134,7 @@ class Solver {
   double finest_pixel(double radius, int k) const;  // the smallest pixel max_pass_bytes allows
   void add_tessellation_error(DirectionResult& r) const;  // STEP/IGES area change (solver.cpp)
   void add_energy(const std::vector<double>& total, double var_retained, DirectionResult& r) const;
+  double farthest_arm() const;  // m: no point of the model is farther from the reference point (error bounds)
   const Geometry& geometry_;
   SolverSettings settings_;
   std::unique_ptr<Scene> scene_;
@@ -141,6 +142,7 @@ class Solver {
   std::unique_ptr<DragTables> drag_;
   std::unique_ptr<Footprint> footprint_;
   std::unique_ptr<LightChains> chains_;  // bounces > 0
+  bool thermal_ = false;                 // some material re-emits (thermal = "equilibrium")
 };
 
 }  // namespace facetray

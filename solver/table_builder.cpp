@@ -86,15 +86,14 @@ void direction_values(const DirectionResult& r, bool basis, float* out) {
 
 std::string solver_settings_json(const SolverSettings& s) {
   // error_sigmas: what the error channels mean (tables before it held 3 sigma; docs/solver.md).
-  const nlohmann::json j = {{"pixel", s.pixel},       {"tolerance", s.tolerance}, {"max_depth", s.max_depth},
+  nlohmann::json j = {{"pixel", s.pixel},       {"tolerance", s.tolerance}, {"max_depth", s.max_depth},
                             {"adaptive", s.adaptive}, {"jitter", s.jitter},       {"seed", s.seed},
                             {"basis", s.basis},       {"error_sigmas", kErrorSigmas},
                             {"method", to_string(s.method)}};
   // Only when set: tables of the classic law keep the settings, and so the model hash, they always had.
-  nlohmann::json out = j;
-  if (s.bounces > 0) out["bounces"] = s.bounces;
-  if (s.bounces > 0 && s.diffuse_samples > 0) out["diffuse_samples"] = s.diffuse_samples;
-  return out.dump();  // keys sorted, shortest round-trip numbers: deterministic
+  if (s.bounces > 0) j["bounces"] = s.bounces;
+  if (s.bounces > 0 && s.diffuse_samples > 0) j["diffuse_samples"] = s.diffuse_samples;
+  return j.dump();  // keys sorted, shortest round-trip numbers: deterministic
 }
 
 namespace {

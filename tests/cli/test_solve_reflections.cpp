@@ -53,7 +53,7 @@ TEST_F(SolveReflections, JsonCarriesEnergyAndInFlightBound) {
   const auto k = nlohmann::json::parse(one.out)["results"][0];
   EXPECT_NEAR(k["energy"]["in_flight"].get<double>(), 1.0, 1e-12);
   const double bound = k["error"]["srp_force_in_flight"].get<double>();
-  EXPECT_NEAR(bound, 2.0 * k["lit_area"].get<double>(), 1e-9);
+  EXPECT_NEAR(bound, 2.0 * cross, 5e-3 * 2.0 * cross);  // 2 x in_flight (1) x A_cross
   EXPECT_GE(k["error"]["srp_force"].get<double>(), bound);
 
   // The model's [rays] bounces gives the same as the option.

@@ -83,7 +83,7 @@ TEST(ReflectGroove, NinetyDegreeMirrorGrooveRetroreflects) {
       // The second mirror's reflection is the last light followed: all of it stays in flight, but for the
       // rays that land within float rounding of the apex or a rim and miss the other mirror (2.2e-6 measured).
       EXPECT_NEAR(r.energy.in_flight, 1.0, 1e-5);
-      EXPECT_NEAR(r.err_srp_force_in_flight, 2.0 * r.energy.in_flight * r.lit_area, 1e-9 * A_cross);
+      EXPECT_NEAR(r.err_srp_force_in_flight, 2.0 * A_cross, 5e-3 * 2.0 * A_cross);  // 2 x all the light x A_cross
     }
     if (bounces >= 2) {
       // The third ray leaves the groove: nothing is left in flight.

@@ -66,7 +66,7 @@ if(NOT FACETRAY_RUNTIME_ONLY)
   find_package(PNG REQUIRED)
   find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
 
-  # --- geometry: model files, mesh import, checks, Embree scene, sample spacecraft
+  # --- geometry: model files, mesh import, checks, Embree scene
   # STEP/IGES through OpenCASCADE is optional: without it such meshes are refused clearly (docs/step-iges.md).
   option(FACETRAY_WITH_OCCT "Read STEP and IGES through OpenCASCADE when it is found" ON)
   set(FACETRAY_OCCT OFF)
@@ -102,6 +102,13 @@ if(NOT FACETRAY_RUNTIME_ONLY)
     target_include_directories(facetray_geometry SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
     target_link_libraries(facetray_geometry PRIVATE ${FACETRAY_OCCT_LIBS})
   endif()
+
+  # --- samples: the sample spacecraft behind `facetray sample` (docs/sample-spacecraft.md). Only the CLI, tests,
+  # bench and Python may link it; nothing in geometry/, solver/, builder/ or the runtime depends on it.
+  file(GLOB FACETRAY_SAMPLES_SOURCES CONFIGURE_DEPENDS samples/*.cpp)
+  add_library(facetray_samples ${FACETRAY_SAMPLES_SOURCES})
+  target_include_directories(facetray_samples PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(facetray_samples PUBLIC facetray_geometry)
 
   # --- solver: rays, facet physics, per-direction sums, parallel table builder
   file(GLOB FACETRAY_SOLVER_SOURCES CONFIGURE_DEPENDS solver/*.cpp)
@@ -152,7 +159,7 @@ if(NOT FACETRAY_RUNTIME_ONLY)
     message(STATUS "facetray: NetCDF not found or off: `export --format netcdf` is refused (Debian: libnetcdf-dev)")
   endif()
   add_executable(facetray ${FACETRAY_CLI_SOURCES})
-  target_link_libraries(facetray PRIVATE facetray_builder facetray_solver facetray_geometry facetray_runtime
+  target_link_libraries(facetray PRIVATE facetray_builder facetray_solver facetray_samples facetray_geometry facetray_runtime
                         CLI11::CLI11 nlohmann_json::nlohmann_json PNG::PNG TBB::tbb)
   if(FACETRAY_HAS_NETCDF)
     target_include_directories(facetray PRIVATE ${NETCDF_INCLUDE_DIR})

@@ -15,7 +15,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "geometry/sample.hpp"
+#include "samples/sample.hpp"
 #include "tables/text_io.hpp"
 
 namespace facetray::bench {

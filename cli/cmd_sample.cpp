@@ -6,7 +6,7 @@
 
 #include "cli/command.hpp"
 #include "geometry/error.hpp"
-#include "geometry/sample.hpp"
+#include "samples/sample.hpp"
 
 namespace facetray::cli {
 namespace {

@@ -84,6 +84,7 @@ struct ModelSpec {
   std::optional<double> mass;                       // kg
   std::optional<Eigen::Matrix3d> inertia;           // kg m^2 about the reference point, body frame (symmetric)
   std::optional<Eigen::Vector3d> residual_dipole;   // A m^2, body frame (magnetic torque)
+  std::optional<Eigen::Vector3d> wheel_momentum;    // N m s, body frame: an internal rotor's momentum (dual spin)
 };
 
 // Metres per unit for m | cm | mm | km | in | ft; throws InputError naming `where` otherwise.

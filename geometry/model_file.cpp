@@ -53,7 +53,7 @@ const std::vector<std::string> kDragKeys = {"model", "speed_ratio", "temperature
 const std::vector<std::string> kDragModels = {"flat_plate", "newton", "sentman", "schaaf_chambre", "cook"};
 const std::vector<std::string> kRayKeys = {"pixel", "tolerance", "max_depth", "method", "bounces",
                                           "diffuse_samples"};
-const std::vector<std::string> kMassKeys = {"mass", "inertia", "residual_dipole"};
+const std::vector<std::string> kMassKeys = {"mass", "inertia", "residual_dipole", "wheel_momentum"};
 
 // rho_s + rho_d may exceed 1 by rounding only (0.7 + 0.3 is 1 + 1 ulp in binary).
 constexpr double kSumSlack = 1e-12;
@@ -267,6 +267,7 @@ void read_mass(const TomlTable& top, ModelSpec& spec) {
       t.fail("inertia", "the inertia tensor must be symmetric (I_ij = I_ji)");
   }
   spec.residual_dipole = t.vec3("residual_dipole");
+  spec.wheel_momentum = t.vec3("wheel_momentum");
 }
 
 std::string read_model_text(const fs::path& path, const std::string& file) {

@@ -211,6 +211,23 @@ const BadCase kBadCases[] = {
      "inertia", "symmetric"},
     {"dipole_short", "residual_dipole = [0.0, 0.0, 0.1]", "residual_dipole = [0.1]", nullptr, "residual_dipole",
      "3 numbers"},
+    {"wheel_short", "residual_dipole = [0.0, 0.0, 0.1]",
+     "residual_dipole = [0.0, 0.0, 0.1]\nwheel_momentum = [0.0, 15.0]", "wheel_momentum", "wheel_momentum",
+     "expected 3 numbers [x, y, z], got 2"},
+    {"wheel_long", "residual_dipole = [0.0, 0.0, 0.1]",
+     "residual_dipole = [0.0, 0.0, 0.1]\nwheel_momentum = [0.0, 0.0, 15.0, 1.0]", "wheel_momentum",
+     "wheel_momentum", "got 4"},
+    {"wheel_scalar", "residual_dipole = [0.0, 0.0, 0.1]", "residual_dipole = [0.0, 0.0, 0.1]\nwheel_momentum = 15.0",
+     "wheel_momentum", "wheel_momentum", "expected an array of 3 numbers"},
+    {"wheel_string", "residual_dipole = [0.0, 0.0, 0.1]",
+     "residual_dipole = [0.0, 0.0, 0.1]\nwheel_momentum = [0.0, \"0\", 15.0]", "wheel_momentum", "wheel_momentum",
+     "expected a number, got string"},
+    {"wheel_inf", "residual_dipole = [0.0, 0.0, 0.1]", "residual_dipole = [0.0, 0.0, 0.1]\nwheel_momentum = [0.0, 0.0, inf]",
+     "wheel_momentum", "wheel_momentum", "expected a finite number"},
+    {"wheel_nan", "residual_dipole = [0.0, 0.0, 0.1]", "residual_dipole = [0.0, 0.0, 0.1]\nwheel_momentum = [nan, 0.0, 1.0]",
+     "wheel_momentum", "wheel_momentum", "expected a finite number"},
+    {"wheel_typo", "residual_dipole = [0.0, 0.0, 0.1]", "residual_dipole = [0.0, 0.0, 0.1]\nwheel_momentun = [0.0, 0.0, 1.0]",
+     "wheel_momentun", "wheel_momentun", "did you mean 'wheel_momentum'"},
 };
 
 // Names a case by its label in gtest's failure output instead of a byte dump.
@@ -248,6 +265,17 @@ TEST(ModelFile, ReflectionAndThermalKeysLoad) {
   const ModelSpec base = load_model_spec(write_model(kBase));
   EXPECT_FALSE(base.rays.bounces.has_value());
   EXPECT_FALSE(base.rays.diffuse_samples.has_value());
+}
+
+TEST(ModelFile, WheelMomentumLoadsAsABodyFrameVector) {
+  // N m s, never scaled by units (docs/model-format.md, [mass]); absent when not written.
+  std::string text = replaced(kBase, "residual_dipole = [0.0, 0.0, 0.1]",
+                              "residual_dipole = [0.0, 0.0, 0.1]\nwheel_momentum = [0.5, -1, 15.0]");
+  text = replaced(text, "units = \"m\"", "units = \"mm\"");
+  const ModelSpec spec = load_model_spec(write_model(text));
+  ASSERT_TRUE(spec.wheel_momentum.has_value());
+  EXPECT_EQ(*spec.wheel_momentum, Eigen::Vector3d(0.5, -1.0, 15.0));
+  EXPECT_FALSE(load_model_spec(write_model(kBase)).wheel_momentum.has_value());
 }
 
 TEST(ModelFile, BaseModelIsValid) {
@@ -453,7 +481,7 @@ material = "black"
   EXPECT_TRUE(s.components[0].material_map.empty());
   EXPECT_FALSE(s.rays.pixel || s.rays.tolerance || s.rays.max_depth);
   EXPECT_FALSE(s.drag.speed_ratio || s.drag.velocity || s.drag.temperature || s.drag.molar_mass);
-  EXPECT_FALSE(s.inertia || s.residual_dipole);
+  EXPECT_FALSE(s.inertia || s.residual_dipole || s.wheel_momentum);
 }
 
 TEST(ModelFile, UnusedMaterialIsAWarningNotAnError) {

@@ -27,7 +27,7 @@
 
 #include "bench/reference/first_hit_array.hpp"
 #include "geometry/geometry.hpp"
-#include "geometry/sample.hpp"
+#include "samples/sample.hpp"
 #include "tests/run_cli.hpp"
 #include "tests/solver/solver_fixtures.hpp"
 

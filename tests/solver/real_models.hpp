@@ -5,7 +5,7 @@
 #include <string>
 
 #include "geometry/geometry.hpp"
-#include "geometry/sample.hpp"
+#include "samples/sample.hpp"
 #include "solver_fixtures.hpp"
 
 namespace facetray::fixtures {

@@ -15,7 +15,7 @@
 #include <set>
 
 #include "geometry/geometry.hpp"
-#include "geometry/sample.hpp"
+#include "samples/sample.hpp"
 #include "solver/solver.hpp"
 #include "solver/table_builder.hpp"
 #include "tables/table.hpp"

@@ -9,7 +9,7 @@
 #include <set>
 
 #include "geometry/geometry.hpp"
-#include "geometry/sample.hpp"
+#include "samples/sample.hpp"
 #include "geometry/scene.hpp"
 #include "solver/exposed_sides.hpp"
 #include "solver/footprint.hpp"

@@ -12,7 +12,7 @@
 
 #include "bench/reference/first_hit_array.hpp"
 #include "geometry/geometry.hpp"
-#include "geometry/sample.hpp"
+#include "samples/sample.hpp"
 #include "solver/solver.hpp"
 #include "solver_fixtures.hpp"
 

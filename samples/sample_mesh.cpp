@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <unordered_map>
 
-#include "geometry/sample.hpp"
+#include "samples/sample.hpp"
 
 namespace facetray {
 

@@ -8,7 +8,7 @@
 #include <stdexcept>
 
 #include "geometry/error.hpp"
-#include "geometry/sample.hpp"
+#include "samples/sample.hpp"
 
 namespace facetray {
 

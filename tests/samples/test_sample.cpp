@@ -18,7 +18,7 @@
 #include "geometry/geometry.hpp"
 #include "geometry/mesh.hpp"
 #include "geometry/model.hpp"
-#include "geometry/sample.hpp"
+#include "samples/sample.hpp"
 
 namespace facetray {
 namespace {

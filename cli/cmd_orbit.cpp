@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "cli/command.hpp"
+#include "cli/flight.hpp"
 #include "cli/json_out.hpp"
 #include "environment/disturbances.hpp"
 #include "environment/torque_budget.hpp"
@@ -28,90 +29,12 @@ using env::Disturbance;
 using env::kDisturbanceCount;
 
 struct OrbitOptions {
-  std::string table, model, orbit, epoch, attitude = "nadir", duration = "1orbits", step = "10s", out;
-  std::string atmosphere = "exponential", shadow = "conical", sun = "ephemeris";
-  double solar_flux = env::kSolarFlux1AU;
-  bool j2 = false, json = false;
+  FlightOptions flight;
+  std::string attitude = "nadir", step = "10s", out;
+  bool json = false;
 };
 
 constexpr long long kMaxSamples = 2000000;  // bounds memory (each sample is ~0.5 kB)
-
-double parse_number(const std::string& text, const std::string& where) {
-  const auto v = text::parse_double(text);
-  if (!v) throw InputError(where + ": '" + text + "' is not a finite number");
-  return *v;
-}
-
-// --orbit "alt=400,e=0,i=51.6,raan=0,argp=0,nu=0": a (km) or alt (km, a - R_E) or hp + ha (perigee and apogee
-// altitudes, km); e, i, raan, argp, nu (deg) default to 0.
-env::KeplerElements parse_orbit(const std::string& spec, const env::Epoch& epoch) {
-  const std::string where = "--orbit";
-  std::map<std::string, double> kv;
-  for (const auto& part : text::split(spec, ',')) {
-    const std::string item(text::trim(part));
-    const auto eq = item.find('=');
-    if (item.empty() || eq == std::string::npos)
-      throw InputError(where + ": '" + item + "' is not key=value (e.g. alt=400,e=0,i=51.6,raan=0,argp=0,nu=0)");
-    const std::string key = item.substr(0, eq);
-    static const std::vector<std::string> keys = {"a", "alt", "hp", "ha", "e", "i", "raan", "argp", "nu"};
-    if (std::find(keys.begin(), keys.end(), key) == keys.end())
-      throw InputError(where + ": unknown key '" + key +
-                       "' (allowed: a, alt, hp, ha [km]; e; i, raan, argp, nu [deg])");
-    if (kv.count(key)) throw InputError(where + ": key '" + key + "' given twice");
-    kv[key] = parse_number(item.substr(eq + 1), where + " key '" + key + "'");
-  }
-  const int forms = static_cast<int>(kv.count("a")) + static_cast<int>(kv.count("alt")) +
-                    static_cast<int>(kv.count("hp") || kv.count("ha"));
-  if (forms != 1) throw InputError(where + ": give exactly one of a=KM, alt=KM or hp=KM,ha=KM");
-  env::KeplerElements el;
-  el.e = kv.count("e") ? kv["e"] : 0.0;
-  if (kv.count("a")) el.a = kv["a"] * 1000.0;
-  if (kv.count("alt")) el.a = env::kEarthRadius + kv["alt"] * 1000.0;
-  if (kv.count("hp") || kv.count("ha")) {
-    if (!kv.count("hp") || !kv.count("ha")) throw InputError(where + ": hp and ha go together");
-    if (kv.count("e")) throw InputError(where + ": e follows from hp and ha; do not give it too");
-    const double rp = env::kEarthRadius + kv["hp"] * 1000.0, ra = env::kEarthRadius + kv["ha"] * 1000.0;
-    if (ra < rp) throw InputError(where + ": ha must not be below hp");
-    el.a = 0.5 * (rp + ra);
-    el.e = (ra - rp) / (ra + rp);
-  }
-  el.i = (kv.count("i") ? kv["i"] : 0.0) * env::kDeg;
-  el.raan = (kv.count("raan") ? kv["raan"] : 0.0) * env::kDeg;
-  el.argp = (kv.count("argp") ? kv["argp"] : 0.0) * env::kDeg;
-  el.nu = (kv.count("nu") ? kv["nu"] : 0.0) * env::kDeg;
-  el.epoch = epoch;
-  return el;
-}
-
-// "3orbits", "90min", "5400s", "1.5h", "2d": a positive number and a unit.
-double parse_duration(const std::string& text, const std::string& where, double period) {
-  size_t k = 0;
-  while (k < text.size() && (std::isdigit(static_cast<unsigned char>(text[k])) || text[k] == '.' || text[k] == 'e' ||
-                             text[k] == 'E' || text[k] == '+' || text[k] == '-'))
-    ++k;
-  // "1e3s" parses greedily; step back over an 'e' that is not followed by a digit or sign.
-  while (k > 0 && (text[k - 1] == 'e' || text[k - 1] == 'E')) --k;
-  const std::string number = text.substr(0, k), unit = text.substr(k);
-  static const std::map<std::string, double> seconds = {{"s", 1.0},     {"min", 60.0},  {"h", 3600.0},
-                                                        {"d", 86400.0}, {"orbit", 0.0}, {"orbits", 0.0}};
-  const auto it = seconds.find(unit);
-  if (number.empty() || it == seconds.end())
-    throw InputError(where + ": '" + text + "' needs a number and a unit: s, min, h, d or orbits (e.g. 3orbits, 10s)");
-  const double x = parse_number(number, where);
-  const double value = x * (it->second > 0.0 ? it->second : period);
-  if (!(value > 0.0)) throw InputError(where + ": '" + text + "' must be positive");
-  return value;
-}
-
-env::SunModel make_sun(const std::string& spec, const env::Epoch& epoch) {
-  if (spec == "ephemeris") return env::SunModel::ephemeris(epoch);
-  const auto parts = text::split(spec, ',');
-  if (parts.size() != 3) throw InputError("--sun: '" + spec + "' (expected ephemeris or a fixed ECI direction X,Y,Z)");
-  Eigen::Vector3d d;
-  for (int a = 0; a < 3; ++a) d[a] = parse_number(std::string(text::trim(parts[a])), "--sun");
-  if (d.norm() == 0.0) throw InputError("--sun: the fixed direction must be nonzero");
-  return env::SunModel::fixed(d);
-}
 
 struct History {
   std::vector<double> t;
@@ -167,44 +90,23 @@ struct Classic {
 };
 
 void run_orbit(const OrbitOptions& o) {
-  const ModelSpec model = load_model_spec(o.model);
-  Table table = Table::load(o.table);
-  if ((table.reference_point() - model.reference_point).norm() > 1e-12) table = table.about(model.reference_point);
-  const env::Epoch epoch = env::parse_epoch(o.epoch, "--epoch");
-  const env::KeplerOrbit orbit(parse_orbit(o.orbit, epoch), o.j2, "--orbit");
-  const double period = orbit.period();
-  const double duration = parse_duration(o.duration, "--duration", period);
+  const Flight flight = load_flight(o.flight);
+  const ModelSpec& model = flight.model;
+  const Table& table = *flight.table;
+  const env::Epoch& epoch = flight.epoch;
+  const env::KeplerOrbit& orbit = *flight.orbit;
+  const double period = flight.period;
+  const double duration = flight.duration;
   const double step = parse_duration(o.step, "--step", period);
   if (step > duration) throw InputError("--step: longer than --duration");
   if (duration / step > kMaxSamples)
     throw InputError("--step: " + std::to_string(static_cast<long long>(duration / step)) + " samples exceed the " +
                      std::to_string(kMaxSamples) + " limit; use a longer step");
-  if (!std::isfinite(o.solar_flux) || !(o.solar_flux > 0.0)) throw InputError("--solar-flux: must be > 0 W/m^2");
-  const auto atmosphere = env::make_atmosphere(o.atmosphere, "--atmosphere");
-  const auto [h_lo, h_hi] = atmosphere->range_m();
-  if (orbit.perigee_altitude() < h_lo || orbit.apogee_altitude() > h_hi)
-    throw InputError("--atmosphere: " + atmosphere->name() + " covers " + std::to_string(h_lo / 1000.0) + " .. " +
-                     std::to_string(h_hi / 1000.0) + " km, but the orbit spans " +
-                     std::to_string(orbit.perigee_altitude() / 1000.0) + " .. " +
-                     std::to_string(orbit.apogee_altitude() / 1000.0) + " km");
   const auto attitude = env::make_attitude(o.attitude, "--attitude");
-  const env::SunModel sun = make_sun(o.sun, epoch);
-  if (model.inertia) {
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(*model.inertia);
-    if (eig.eigenvalues().minCoeff() <= 0.0)
-      throw InputError(model.file.string() + ": [mass] inertia is not positive definite");
-  }
+  const auto& atmosphere = flight.atmosphere;
 
-  env::DisturbanceSetup setup;
-  setup.table = &table;
-  setup.orbit = &orbit;
-  setup.sun = &sun;
+  env::DisturbanceSetup setup = flight.setup();
   setup.attitude = attitude.get();
-  setup.atmosphere = atmosphere.get();
-  setup.shadow = env::shadow_model_from_string(o.shadow, "--shadow");
-  setup.solar_flux_1au = o.solar_flux;
-  setup.inertia = model.inertia;
-  setup.dipole = model.residual_dipole;
 
   History h;
   const long long n = static_cast<long long>(std::floor(duration / step * (1.0 + 1e-12)));
@@ -299,7 +201,7 @@ void run_orbit(const OrbitOptions& o) {
                                 {"raan_deg", el.raan / env::kDeg},
                                 {"argp_deg", el.argp / env::kDeg},
                                 {"nu_deg", el.nu / env::kDeg},
-                                {"j2", o.j2},
+                                {"j2", o.flight.j2},
                                 {"period_s", period},
                                 {"perigee_altitude_m", orbit.perigee_altitude()},
                                 {"apogee_altitude_m", orbit.apogee_altitude()}}},
@@ -310,8 +212,8 @@ void run_orbit(const OrbitOptions& o) {
                               {"whole_orbits", budgets[0] ? budgets[0]->whole_orbits : 0},
                               {"attitude", attitude->describe()},
                               {"atmosphere", atmosphere->name()},
-                              {"shadow", o.shadow},
-                              {"sun", o.sun},
+                              {"shadow", o.flight.shadow},
+                              {"sun", o.flight.sun},
                               {"centre_of_mass", vec_json(table.reference_point())},
                               {"units", {{"torque", "N m"}, {"momentum", "N m s"}}},
                               {"disturbances", dist},
@@ -324,11 +226,11 @@ void run_orbit(const OrbitOptions& o) {
   std::cout << std::setprecision(6) << "orbit: a = " << el.a / 1000.0 << " km, e = " << el.e
             << ", i = " << el.i / env::kDeg << " deg, RAAN = " << el.raan / env::kDeg
             << " deg, argp = " << el.argp / env::kDeg << " deg, nu0 = " << el.nu / env::kDeg << " deg; period "
-            << period / 60.0 << " min; J2 " << (o.j2 ? "on" : "off") << "\n"
+            << period / 60.0 << " min; J2 " << (o.flight.j2 ? "on" : "off") << "\n"
             << "epoch " << env::format_epoch(epoch) << "; " << h.samples.size() << " samples over " << duration
             << " s (" << duration / period << " orbits), step " << step << " s\n"
             << "attitude: " << attitude->describe() << "; atmosphere: " << atmosphere->name()
-            << "; shadow: " << o.shadow << "; Sun: " << o.sun << "\n"
+            << "; shadow: " << o.flight.shadow << "; Sun: " << o.flight.sun << "\n"
             << "torques in body axes about the centre of mass " << vec_text(table.reference_point()) << " m\n\n";
   std::cout << std::left << std::setw(18) << "disturbance" << std::right << std::setw(12) << "peak N m" << std::setw(12)
             << "mean N m" << std::setw(12) << "RMS N m"
@@ -363,27 +265,13 @@ void run_orbit(const OrbitOptions& o) {
 const Command kOrbit(
     "orbit", "Disturbance forces and torques along an orbit, and the torque budget", [](CLI::App& sub) {
       auto o = std::make_shared<OrbitOptions>();
-      sub.add_option("table", o->table, "Attitude table file (OpenEXR or CSV)")->required();
-      sub.add_option("--model", o->model, "Model file (reference point = centre of mass, [mass] inertia and dipole)")
-          ->required();
-      sub.add_option("--orbit", o->orbit, "Elements: alt=KM | a=KM | hp=KM,ha=KM, then e=, i=, raan=, argp=, nu= (deg)")
-          ->required();
-      sub.add_option("--epoch", o->epoch, "UTC epoch, ISO-8601: 2026-03-20T00:00:00[Z]")->required();
+      add_flight_options(sub, o->flight);
       sub.add_option("--attitude", o->attitude,
                      "nadir[:yaw=DEG] | inertial:q=W,X,Y,Z | sun[:axis=AX][,secondary=AX] | "
                      "velocity[:axis=AX][,secondary=AX] | file:PATH")
           ->capture_default_str();
-      sub.add_option("--duration", o->duration, "Span: a number with s, min, h, d or orbits")->capture_default_str();
       sub.add_option("--step", o->step, "Sample step, same units")->capture_default_str();
       sub.add_option("--out", o->out, "History CSV to write (atomically)");
-      sub.add_option("--atmosphere", o->atmosphere,
-                     "exponential | table | file:PATH (altitude_km, density_kg_m3) | harris-priester[:n=N] | "
-                     "nrlmsise00[:f107=F,f107a=F,ap=A] | nrlmsise00:space_weather=PATH (docs/environment.md)")
-          ->capture_default_str();
-      sub.add_option("--shadow", o->shadow, "conical | cylindrical | none")->capture_default_str();
-      sub.add_option("--sun", o->sun, "ephemeris, or a fixed ECI direction X,Y,Z (1 AU)")->capture_default_str();
-      sub.add_option("--solar-flux", o->solar_flux, "Solar flux at 1 AU, W/m^2")->capture_default_str();
-      sub.add_flag("--j2", o->j2, "Secular J2 drift of RAAN and argument of perigee");
       sub.add_flag("--json", o->json, "Print the summary as JSON");
       sub.callback([o] { run_orbit(*o); });
     });

@@ -37,6 +37,9 @@ struct DisturbanceSetup {
   std::optional<Eigen::Matrix3d> inertia;  // kg m^2, body axes, about the centre of mass
   std::optional<Eigen::Vector3d> dipole;   // A m^2, body axes
   DipoleField field;
+  // Which loads to evaluate (indexed by Disturbance, total excluded); a disabled load is left zero and costs
+  // nothing (`facetray simulate --torques`).
+  std::array<bool, kDisturbanceCount - 1> enabled{true, true, true, true, true, true};
 };
 
 struct DisturbanceSample {
@@ -65,5 +68,8 @@ struct DisturbanceSample {
 //   gravity gradient and magnetic torques from torques.hpp (zero when inertia / dipole are absent).
 // Throws InputError where a model does (altitude outside the atmosphere's range, attitude time out of range).
 DisturbanceSample evaluate_disturbances(const DisturbanceSetup& setup, double t);
+// The same at a given attitude q_BN (setup.attitude is not used and may be null): the free-motion simulator's
+// torques at its integrated attitude.
+DisturbanceSample evaluate_disturbances_at(const DisturbanceSetup& setup, double t, const Eigen::Quaterniond& q_bn);
 
 }  // namespace facetray::env

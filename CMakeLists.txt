@@ -55,6 +55,22 @@ target_link_libraries(facetray_runtime PUBLIC Eigen3::Eigen OpenEXR::OpenEXR)
 target_compile_options(facetray_runtime PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>)
 configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/facetray/version.hpp @ONLY)
 
+# --- dynamics: rigid-body attitude motion (Boost.Odeint, header-only); beside environment, above tables; never
+# Embree, the solver or geometry. Not installed (cmake/install.cmake ships facetray::runtime alone); a runtime-only
+# build skips it when Boost is missing, so that build still needs Eigen and OpenEXR only.
+if(FACETRAY_RUNTIME_ONLY)
+  find_package(Boost 1.74 QUIET)
+else()
+  find_package(Boost 1.74 REQUIRED)
+endif()
+if(Boost_FOUND)
+  file(GLOB FACETRAY_DYNAMICS_SOURCES CONFIGURE_DEPENDS dynamics/*.cpp)
+  add_library(facetray_dynamics ${FACETRAY_DYNAMICS_SOURCES})
+  add_library(facetray::dynamics ALIAS facetray_dynamics)
+  set_target_properties(facetray_dynamics PROPERTIES EXPORT_NAME dynamics OUTPUT_NAME facetray_dynamics)
+  target_link_libraries(facetray_dynamics PUBLIC facetray_runtime Boost::headers)
+endif()
+
 if(NOT FACETRAY_RUNTIME_ONLY)
   find_package(embree 3 REQUIRED)
   find_package(TBB REQUIRED)
@@ -159,8 +175,9 @@ if(NOT FACETRAY_RUNTIME_ONLY)
     message(STATUS "facetray: NetCDF not found or off: `export --format netcdf` is refused (Debian: libnetcdf-dev)")
   endif()
   add_executable(facetray ${FACETRAY_CLI_SOURCES})
-  target_link_libraries(facetray PRIVATE facetray_builder facetray_solver facetray_samples facetray_geometry facetray_runtime
-                        CLI11::CLI11 nlohmann_json::nlohmann_json PNG::PNG TBB::tbb)
+  target_link_libraries(facetray PRIVATE facetray_builder facetray_solver facetray_samples facetray_geometry
+                        facetray_dynamics facetray_runtime CLI11::CLI11 nlohmann_json::nlohmann_json
+                        tomlplusplus::tomlplusplus PNG::PNG TBB::tbb)
   if(FACETRAY_HAS_NETCDF)
     target_include_directories(facetray PRIVATE ${NETCDF_INCLUDE_DIR})
     target_link_libraries(facetray PRIVATE ${NETCDF_LIBRARY})

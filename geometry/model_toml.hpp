@@ -1,6 +1,6 @@
 #pragma once
-// Private to the model-file reader: typed, validated access to one TOML table, every failure an InputError
-// that names the file, the line and the key (docs/model-format.md, "Errors").
+// Typed, validated access to one TOML table for facetray's TOML readers (model files, the RCD control file): every
+// failure is an InputError that names the file, the line and the key (docs/model-format.md, "Errors").
 #include <Eigen/Core>
 #include <toml++/toml.h>
 

@@ -9,7 +9,7 @@ export FACETRAY_ROOT FACETRAY_BUILD
 
 packages=(
   build-essential cmake pkg-config
-  libembree-dev libeigen3-dev libtbb-dev libopenexr-dev openexr
+  libembree-dev libeigen3-dev libtbb-dev libopenexr-dev openexr libboost-dev
   libassimp-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   libtinygltf-dev libdraco-dev libpng-dev
   libgtest-dev libgmock-dev libbenchmark-dev

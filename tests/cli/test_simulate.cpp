@@ -1,0 +1,236 @@
+// `facetray simulate` end to end on an analytic cube table: the orbit rate a nadir start inherits, the 3-2-1
+// offset, the gravity-gradient pitch period of linear theory, the momentum and energy balances of an SRP-driven
+// tumble, and the errors for bad input (exit status 2, the option or file:line named).
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "tables/exr_io.hpp"
+#include "tables/table_data.hpp"
+#include "tests/run_cli.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kMu = 3.986004418e14, kRe = 6378137.0, kDeg = M_PI / 180.0;
+
+// An offset unit cube (centre kCentre, torques about the origin) with closed-form flat-plate SRP and drag laws:
+// F = -A c [(1 - rho_s) d + 2 (rho_s c + rho_d / 3) n] and F = -C_D A c d per lit face (convex: no shadowing).
+const Eigen::Vector3d kCentre(0.3, -0.2, 0.1);
+constexpr double kRhoS = 0.2, kRhoD = 0.3, kCd = 2.2;
+
+void cube(const Eigen::Vector3d& d, bool drag, Eigen::Vector3d& force, Eigen::Vector3d& torque) {
+  force.setZero();
+  torque.setZero();
+  for (int axis = 0; axis < 3; ++axis)
+    for (double sign : {1.0, -1.0}) {
+      const Eigen::Vector3d n = sign * Eigen::Vector3d::Unit(axis);
+      const double c = n.dot(d);
+      if (c <= 0.0) continue;
+      const Eigen::Vector3d f = drag ? Eigen::Vector3d(-kCd * c * d)
+                                     : Eigen::Vector3d(-c * ((1.0 - kRhoS) * d + 2.0 * (kRhoS * c + kRhoD / 3.0) * n));
+      force += f;
+      torque += (kCentre + 0.5 * n).cross(f);
+    }
+}
+
+facetray::TableData cube_table() {
+  facetray::TableData t;
+  t.grid.az_step_deg = 2.0;
+  t.grid.el_step_deg = 2.0;
+  for (const auto& names : {facetray::channel::srp_force, facetray::channel::srp_torque, facetray::channel::drag_force,
+                            facetray::channel::drag_torque})
+    for (const auto& n : names) t.add_channel(n);
+  t.add_channel(facetray::channel::lit_area);
+  for (int j = 0; j < t.grid.n_el(); ++j)
+    for (int i = 0; i < t.grid.n_az(); ++i) {
+      const Eigen::Vector3d d = t.grid.direction(i, j);
+      Eigen::Vector3d sf, st, df, dt;
+      cube(d, false, sf, st);
+      cube(d, true, df, dt);
+      const size_t k = t.grid.index(i, j);
+      for (int a = 0; a < 3; ++a) {
+        t.find(facetray::channel::srp_force[a])[k] = static_cast<float>(sf[a]);
+        t.find(facetray::channel::srp_torque[a])[k] = static_cast<float>(st[a]);
+        t.find(facetray::channel::drag_force[a])[k] = static_cast<float>(df[a]);
+        t.find(facetray::channel::drag_torque[a])[k] = static_cast<float>(dt[a]);
+      }
+      t.find(facetray::channel::lit_area)[k] = 1.0f;
+    }
+  return t;
+}
+
+std::vector<std::map<std::string, double>> read_csv(const fs::path& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  std::stringstream hs(line);
+  for (std::string f; std::getline(hs, f, ',');) names.push_back(f);
+  std::vector<std::map<std::string, double>> rows;
+  while (std::getline(in, line)) {
+    std::stringstream ls(line);
+    std::map<std::string, double> row;
+    size_t k = 0;
+    for (std::string f; std::getline(ls, f, ',') && k < names.size(); ++k) row[names[k]] = std::stod(f);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+Eigen::Vector3d vec(const std::map<std::string, double>& row, const std::string& a, const std::string& b,
+                    const std::string& c) {
+  return {row.at(a), row.at(b), row.at(c)};
+}
+
+using facetray::test::CliRun;
+using facetray::test::quoted;
+
+class SimulateCli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = fs::temp_directory_path() / ("facetray_simulate_test_" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+    facetray::write_exr(cube_table(), dir_ / "cube.exr");
+    std::ofstream(dir_ / "cube.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";  // only needs to exist
+    const std::string head = "name = \"cube\"\n[materials.skin]\nspecular = 0.2\ndiffuse = 0.3\ndrag_cd = 2.2\n"
+                             "[[components]]\nname = \"cube\"\nmesh = \"cube.obj\"\nmaterial = \"skin\"\n";
+    std::ofstream(dir_ / "cube.toml") << head << "[mass]\nmass = 100.0\ninertia = [[100, 0, 10], [0, 120, 0], [10, 0, 80]]\n";
+    // Gravity-gradient stable with z to nadir: I_x > I_y > I_z, principal axes on the body axes.
+    std::ofstream(dir_ / "boom.toml") << head << "[mass]\nmass = 50.0\ninertia = [[120, 0, 0], [0, 100, 0], [0, 0, 20]]\n";
+    std::ofstream(dir_ / "massless.toml") << head;
+  }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
+  static std::string base(const std::string& model = "cube.toml") {
+    return "simulate " + quoted(dir_ / "cube.exr") + " --model " + quoted(dir_ / model) +
+           " --epoch 2026-03-20T00:00:00 --quiet ";
+  }
+  static fs::path dir_;
+};
+fs::path SimulateCli::dir_;
+
+TEST_F(SimulateCli, TorqueFreeNadirStartKeepsTheOrbitRateAndStaysOnLvlh) {
+  const fs::path out = dir_ / "free.csv";
+  const CliRun r = facetray::test::run_facetray(base() + "--orbit alt=500 --torques none --duration 2orbits --step 60s" +
+                                                " --json --out " + quoted(out));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto rows = read_csv(out);
+  ASSERT_GT(rows.size(), 100u);
+  const double a = kRe + 500e3, n = std::sqrt(kMu / (a * a * a));
+  // LVLH turns about the orbit normal at n, and its y axis is the negative orbit normal: w = (0, -n, 0).
+  for (const auto& row : rows) {
+    const Eigen::Vector3d w = vec(row, "w_x_rad_s", "w_y_rad_s", "w_z_rad_s");
+    EXPECT_LT((w - Eigen::Vector3d(0.0, -n, 0.0)).norm(), 1e-9 * n) << row.at("t_s");
+    // y is a principal axis: the spin stays at n, so the body tracks LVLH on the circular orbit.
+    EXPECT_LT(std::abs(row.at("pointing_error_deg")), 1e-5) << row.at("t_s");
+  }
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_LT(std::abs(j["energy_relative_change"].get<double>()), 1e-9);
+  EXPECT_EQ(j["torques"], "none");
+}
+
+TEST_F(SimulateCli, InitialOffsetIsAThreeTwoOneTurnFromTheLaw) {
+  const fs::path out = dir_ / "offset.csv";
+  const CliRun r = facetray::test::run_facetray(base() + "--orbit alt=500,i=30 --duration 60s --step 10s " +
+                                                "--initial-offset 3,-2,5 --out " + quoted(out));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto rows = read_csv(out);
+  EXPECT_NEAR(rows[0].at("roll_deg"), 3.0, 1e-9);
+  EXPECT_NEAR(rows[0].at("pitch_deg"), -2.0, 1e-9);
+  EXPECT_NEAR(rows[0].at("yaw_deg"), 5.0, 1e-9);
+  // The rotation angle of R3(5) R2(-2) R1(3) (ZYX composition, written out here as rotation matrices).
+  auto rx = [](double t) { Eigen::Matrix3d m; m << 1, 0, 0, 0, std::cos(t), -std::sin(t), 0, std::sin(t), std::cos(t); return m; };
+  auto ry = [](double t) { Eigen::Matrix3d m; m << std::cos(t), 0, std::sin(t), 0, 1, 0, -std::sin(t), 0, std::cos(t); return m; };
+  auto rz = [](double t) { Eigen::Matrix3d m; m << std::cos(t), -std::sin(t), 0, std::sin(t), std::cos(t), 0, 0, 0, 1; return m; };
+  const Eigen::Matrix3d m = rz(5 * kDeg) * ry(-2 * kDeg) * rx(3 * kDeg);
+  const double angle = std::acos((m.trace() - 1.0) / 2.0) / kDeg;
+  EXPECT_NEAR(rows[0].at("pointing_error_deg"), angle, 1e-9);
+}
+
+TEST_F(SimulateCli, GravityGradientPitchPeriodMatchesLinearTheory) {
+  const fs::path out = dir_ / "gg.csv";
+  const CliRun r = facetray::test::run_facetray(base("boom.toml") + "--orbit alt=700 --torques gg --duration 2orbits" +
+                                                " --step 5s --initial-offset 0,1,0 --out " + quoted(out));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto rows = read_csv(out);
+  std::vector<double> up;  // upward zero crossings of the pitch, interpolated
+  for (size_t i = 1; i < rows.size(); ++i) {
+    const double p0 = rows[i - 1].at("pitch_deg"), p1 = rows[i].at("pitch_deg");
+    if (p0 < 0.0 && p1 >= 0.0)
+      up.push_back(rows[i - 1].at("t_s") + (rows[i].at("t_s") - rows[i - 1].at("t_s")) * (-p0) / (p1 - p0));
+  }
+  ASSERT_GE(up.size(), 3u);
+  const double measured = (up.back() - up.front()) / double(up.size() - 1);
+  const double a = kRe + 700e3, n = std::sqrt(kMu / (a * a * a));
+  // Linear theory: theta'' + 3 n^2 (I_x - I_z) / I_y theta = 0 (Hughes 1986, Sec. 9.2).
+  const double expected = 2.0 * M_PI / (n * std::sqrt(3.0 * (120.0 - 20.0) / 100.0));
+  EXPECT_NEAR(measured / expected, 1.0, 0.005) << measured << " s vs " << expected << " s";
+}
+
+TEST_F(SimulateCli, SrpTumbleBalancesMomentumAndEnergy) {
+  const fs::path out = dir_ / "srp.csv";
+  const CliRun r = facetray::test::run_facetray(base() + "--orbit alt=800 --torques srp --sun 1,0.3,0.2 --duration 1orbits" +
+                                                " --step 2s --initial-attitude inertial:q=1,0,0,0 --initial-rate 0.002,-0.001,0.003" +
+                                                " --json --out " + quoted(out));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  Eigen::Vector3d h0, h1;
+  for (int a = 0; a < 3; ++a) {
+    h0[a] = j["momentum_initial_Nms"][a];
+    h1[a] = j["momentum_final_Nms"][a];
+  }
+  // dH/dt = T in ECI: the integrated torque against the change of momentum (the 1e-6).
+  EXPECT_LT(j["impulse_balance_error"].get<double>(), 1e-6);
+  EXPECT_LT(std::abs(j["energy_balance_error"].get<double>()), 1e-6);
+  // Independently of the integrator's impulse state: the trapezoid sum of the CSV's body torques turned to ECI.
+  const auto rows = read_csv(out);
+  Eigen::Vector3d impulse = Eigen::Vector3d::Zero();
+  auto eci_torque = [](const std::map<std::string, double>& row) {
+    const Eigen::Quaterniond q(row.at("q_w"), row.at("q_x"), row.at("q_y"), row.at("q_z"));
+    return Eigen::Vector3d(q.toRotationMatrix() * vec(row, "srp_tx_Nm", "srp_ty_Nm", "srp_tz_Nm"));
+  };
+  for (size_t i = 1; i < rows.size(); ++i)
+    impulse += 0.5 * (rows[i].at("t_s") - rows[i - 1].at("t_s")) * (eci_torque(rows[i]) + eci_torque(rows[i - 1]));
+  ASSERT_GT(impulse.norm(), 1e-3 * h0.norm());  // the torque matters
+  EXPECT_LT(((h1 - h0) - impulse).norm(), 1e-3 * impulse.norm());
+}
+
+TEST_F(SimulateCli, BadInputExitsWithTheOptionNamed) {
+  std::ofstream(dir_ / "bad_axis.toml") << "[rcd]\ntarget = \"sun\"\nkp = 1\nkd = 1\nupdate_interval = 10\n"
+                                           "[[rcd.panels]]\nmaterial = \"skin\"\naxis = \"+w\"\n"
+                                           "on = { specular = 0.5, diffuse = 0.1 }\noff = { specular = 0.0, diffuse = 0.3 }\n";
+  std::ofstream(dir_ / "good.toml") << "[rcd]\ntarget = \"sun\"\nkp = 1\nkd = 1\nupdate_interval = 10\n"
+                                       "[[rcd.panels]]\nmaterial = \"skin\"\naxis = \"+z\"\n"
+                                       "on = { specular = 0.5, diffuse = 0.1 }\noff = { specular = 0.0, diffuse = 0.3 }\n";
+  const std::string orbit = "--orbit alt=500 --duration 60s ";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {base() + orbit + "--torques srp,wind", "--torques"},
+      {base() + orbit + "--control pid", "--control"},
+      {base() + orbit + "--control rcd:" + quoted(dir_ / "missing.toml"), "missing.toml"},
+      {base() + orbit + "--control rcd:" + quoted(dir_ / "bad_axis.toml"), "bad_axis.toml:8"},
+      {base() + orbit + "--control rcd:" + quoted(dir_ / "good.toml"), "--basis"},
+      {base("massless.toml") + orbit, "[mass] inertia"},
+      {base() + orbit + "--step 2min", "--step"},
+      {base() + orbit + "--initial-rate 1,2", "--initial-rate"},
+      {base() + orbit + "--pointing-axis +q", "--pointing-axis"},
+      {base() + orbit + "--max-step 0", "--max-step"},
+      {base() + orbit + "--initial-attitude spin", "--initial-attitude"},
+  };
+  for (const auto& [args, fragment] : cases) {
+    const CliRun r = facetray::test::run_facetray(args);
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find(fragment), std::string::npos) << args << "\n" << r.err;
+  }
+}
+
+}  // namespace

@@ -9,7 +9,7 @@ add_library(facetray_bench_common STATIC common.cpp ray_grid.cpp)
 target_include_directories(facetray_bench_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(facetray_bench_common PUBLIC FACETRAY_BENCH_DATA="${PROJECT_SOURCE_DIR}/tests/data")
 target_link_libraries(facetray_bench_common
-  PUBLIC facetray_builder facetray_solver facetray_samples facetray_geometry facetray_runtime facetray_reference nlohmann_json::nlohmann_json TBB::tbb
+  PUBLIC facetray_builder facetray_solver facetray_samples facetray_geometry facetray_dynamics facetray_runtime facetray_reference nlohmann_json::nlohmann_json TBB::tbb
          embree)
 
 # One executable per bench_*.cpp; all land in <build>/bench/ for run.sh.

@@ -2,7 +2,7 @@
 # Builds and runs every facetray benchmark, prints their tables and writes bench/results/<date>-<host>.json
 # (plus an accuracy-per-cost PNG when matplotlib is available). See docs/performance.md.
 #
-#   bench/run.sh [BUILD_DIR] [--full] [--only rays,tables,lookup,memory,accuracy,cluster,reflections] [--threads N] [--jobs N]
+#   bench/run.sh [BUILD_DIR] [--full] [--only rays,tables,lookup,memory,accuracy,cluster,reflections,simulate] [--threads N] [--jobs N]
 #
 # BUILD_DIR defaults to build-bench in the repository; it is configured (Release, FACETRAY_BUILD_BENCH=ON) if
 # needed. Without --full the benchmarks take about 10 minutes on a 2-core machine (plus their build); --full builds real 1 deg
@@ -13,7 +13,7 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/.." && pwd)"
 build="$root/build-bench"
 full=""
-only="rays,tables,lookup,memory,accuracy,cluster,reflections"
+only="rays,tables,lookup,memory,accuracy,cluster,reflections,simulate"
 threads=""
 jobs=2
 while [[ $# -gt 0 ]]; do

@@ -226,8 +226,10 @@ void run_simulate(const SimulateOptions& o) {
   const double impulse_error = (dh - last.impulse).norm() / std::max({dh.norm(), last.impulse.norm(), 1e-300});
   const double e0 = dyn::kinetic_energy(body, first.state), e1 = dyn::kinetic_energy(body, last.state);
   // dE/dt = w . T (the rotor's torque-free spin leaves E = 1/2 w^T I w changed by the external torque only).
-  const double energy_balance = (e1 - e0 - last.work) / std::max(e0, 1e-300);
-  const double energy_change = (e1 - e0) / std::max(e0, 1e-300);
+  // Relative to the larger energy: a run from rest starts with E = 0.
+  const double energy_scale = std::max({e0, e1, std::abs(last.work), 1e-300});
+  const double energy_balance = (e1 - e0 - last.work) / energy_scale;
+  const double energy_change = e0 > 0.0 ? (e1 - e0) / e0 : NAN;  // JSON null from rest
   std::string sources;
   for (int k = 0; k < kSourceCount - 1; ++k)
     if (s.enabled[k]) sources += std::string(sources.empty() ? "" : ",") + source_name(static_cast<Source>(k));
@@ -263,7 +265,7 @@ void run_simulate(const SimulateOptions& o) {
         {"energy_initial_J", e0},
         {"energy_final_J", e1},
         {"torque_work_J", last.work},
-        {"energy_relative_change", energy_change},
+        {"energy_relative_change", std::isfinite(energy_change) ? nlohmann::json(energy_change) : nlohmann::json()},
         {"energy_balance_error", energy_balance},
         {"steps", r.steps},
         {"torque_evaluations", r.evaluations},
@@ -289,7 +291,7 @@ void run_simulate(const SimulateOptions& o) {
             << h1.x() << ", " << h1.y() << ", " << h1.z() << "], |H| " << h1.norm() << "\n"
             << "  change vs integrated torque: relative difference " << impulse_error << "\n"
             << "energy (J): initial " << e0 << ", final " << e1 << " (relative change " << energy_change
-            << "); torque work " << last.work << ", balance error " << energy_balance << " of the initial\n";
+            << "); torque work " << last.work << ", balance error " << energy_balance << " of the larger energy\n";
   if (!o.out.empty()) std::cout << "history written to " << o.out << "\n";
   if (!o.plot.empty()) std::cout << "plot written to " << o.plot << "\n";
 }

@@ -1,4 +1,4 @@
-// `facetray sample`: writes the embedded sample spacecraft (TOML model + OBJ meshes) into a folder.
+// `facetray sample [NAME]`: writes one of the sample spacecraft (TOML model + OBJ meshes) into a folder.
 #include <charconv>
 #include <cmath>
 #include <iostream>
@@ -6,7 +6,7 @@
 
 #include "cli/command.hpp"
 #include "geometry/error.hpp"
-#include "samples/sample.hpp"
+#include "samples/attitude_samples.hpp"
 
 namespace facetray::cli {
 namespace {
@@ -25,24 +25,51 @@ int64_t parse_triangles(const std::string& text) {
   return static_cast<int64_t>(v);
 }
 
+std::string name_list() {
+  std::string list;
+  for (const std::string& n : sample_names()) list += (list.empty() ? "" : ", ") + n;
+  return list;
+}
+
 const Command kSample(
-    "sample", "Write the sample spacecraft (TOML model + OBJ meshes) into a folder", [](CLI::App& sub) {
-      auto out = std::make_shared<std::string>("sample-sat");
+    "sample", "Write a sample spacecraft (TOML model + OBJ meshes) into a folder", [](CLI::App& sub) {
+      auto name = std::make_shared<std::string>("sat");
+      auto out = std::make_shared<std::string>();
       auto triangles = std::make_shared<std::string>("20000");
       auto force = std::make_shared<bool>(false);
-      sub.add_option("--out", *out, "Folder to write (created if missing)")->capture_default_str();
-      sub.add_option("--triangles", *triangles, "Total triangle count, within +/-10 % (2000 to 20000000)")
-          ->capture_default_str();
+      sub.add_option("NAME", *name, "Which spacecraft: " + name_list())->capture_default_str();
+      CLI::Option* out_opt =
+          sub.add_option("--out", *out, "Folder to write (created if missing); default sample-NAME (sample-sat)");
+      CLI::Option* tri_opt =
+          sub.add_option("--triangles", *triangles, "sat only: total triangle count, within +/-10 % (2000 to 20000000)")
+              ->capture_default_str();
       sub.add_flag("--force", *force, "Overwrite existing sample files");
-      sub.callback([out, triangles, force] {
+      sub.callback([name, out, triangles, force, out_opt, tri_opt] {
+        check_sample_name(*name);
+        const std::string dir = out_opt->count() ? *out : sample_stem(*name);
+        if (*name != "sat") {
+          // The attitude samples have fixed meshes: their flat parts are exact at any count (docs).
+          if (tri_opt->count())
+            throw InputError("--triangles: only the sat sample takes a triangle count; '" + *name +
+                             "' has a fixed mesh (docs/sample-spacecraft.md)");
+          const AttitudeSample s = build_attitude_sample(*name);
+          const std::filesystem::path model = write_named_sample(*name, dir, SampleOptions{}, *force);
+          size_t count = 0;
+          for (const SamplePart& p : s.parts) count += p.mesh.size();
+          std::cout << "wrote " << model.string() << " (" << count << " triangles)\n";
+          const std::vector<std::string> files = attitude_sample_files(s);
+          for (size_t i = 1; i < files.size(); ++i)
+            std::cout << "  " << (std::filesystem::path(dir) / files[i]).string() << "\n";
+          return;
+        }
         SampleOptions options;
         options.target_triangles = parse_triangles(*triangles);
-        const std::filesystem::path model = write_sample(*out, options, *force);
+        const std::filesystem::path model = write_sample(dir, options, *force);
         const SampleResolution res = plan_sample_resolution(options.target_triangles);
         std::cout << "wrote " << model.string() << " (" << res.triangles() << " triangles, requested "
                   << options.target_triangles << ")\n";
-        for (const std::string& name : sample_component_names())
-          std::cout << "  " << (std::filesystem::path(*out) / (name + ".obj")).string() << "\n";
+        for (const std::string& part : sample_component_names())
+          std::cout << "  " << (std::filesystem::path(dir) / (part + ".obj")).string() << "\n";
       });
     });
 

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace facetray {
@@ -109,5 +110,11 @@ std::string sample_model_toml(const SampleResolution& res);
 // Writes <dir>/sample-sat.toml and one OBJ per component, each through a temporary file and a rename; creates
 // `dir` if needed. Without `force`, any existing output file is an InputError. Returns the model file path.
 std::filesystem::path write_sample(const std::filesystem::path& dir, const SampleOptions& options, bool force);
+
+// The same for any part list (the attitude samples): <part>.obj for each part, then each (file name, text), then
+// <dir>/<model_file> with model_text, each atomically; the OBJ headers name model_file. Same refusals as above.
+std::filesystem::path write_sample_files(const std::filesystem::path& dir, const std::string& model_file,
+                                         const std::string& model_text, const std::vector<SamplePart>& parts,
+                                         const std::vector<std::pair<std::string, std::string>>& texts, bool force);
 
 }  // namespace facetray

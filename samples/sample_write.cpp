@@ -47,13 +47,13 @@ class ChunkedWriter {
   std::string buf_;
 };
 
-void write_obj(std::ostream& out, const SamplePart& part) {
+void write_obj(std::ostream& out, const SamplePart& part, const std::string& model_file) {
   const SampleMesh& m = part.mesh;
   ChunkedWriter w(out);
   w.text("# facetray sample spacecraft, part '" + part.name + "': ");
   w.integer(m.size());
   w.text(m.closed ? " triangles, closed, wound outward\n" : " triangles, open surface, front = counter-clockwise side\n");
-  w.text("# metres, in the part's own frame; sample-sat.toml places it by `translate`\no " + part.name + "\n");
+  w.text("# metres, in the part's own frame; " + model_file + " places it by `translate`\no " + part.name + "\n");
   for (const Eigen::Vector3d& v : m.vertices) {
     w.text("v ");
     w.number(v.x());
@@ -111,31 +111,55 @@ void write_atomically(const fs::path& target, Body&& body) {
   }
 }
 
-}  // namespace
-
-fs::path write_sample(const fs::path& dir, const SampleOptions& options, bool force) {
-  const SampleResolution res = plan_sample_resolution(options.target_triangles);  // validates the count first
+// Refuses a non-folder `dir` and, without `force`, any existing output; then creates `dir`.
+void prepare_folder(const fs::path& dir, const std::vector<fs::path>& outputs, bool force) {
   if (dir.empty()) throw InputError("sample: the output folder name is empty");
   std::error_code ec;
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
     throw InputError(located(dir.string(), 0, "exists and is not a folder"));
-  const fs::path model = dir / "sample-sat.toml";
-  std::vector<fs::path> outputs = {model};
-  for (const std::string& name : sample_component_names()) outputs.push_back(dir / (name + ".obj"));
   if (!force)
     for (const fs::path& p : outputs)
       if (fs::exists(p, ec)) throw InputError(located(p.string(), 0, "already exists; pass --force to overwrite"));
   fs::create_directories(dir, ec);
   if (ec) throw InputError(located(dir.string(), 0, "cannot create folder: " + ec.message()));
+}
+
+void write_text(const fs::path& target, const std::string& text) {
+  write_atomically(target,
+                   [&](std::ostream& out) { out.write(text.data(), static_cast<std::streamsize>(text.size())); });
+}
+
+}  // namespace
+
+fs::path write_sample(const fs::path& dir, const SampleOptions& options, bool force) {
+  const SampleResolution res = plan_sample_resolution(options.target_triangles);  // validates the count first
+  const fs::path model = dir / "sample-sat.toml";
+  std::vector<fs::path> outputs = {model};
+  for (const std::string& name : sample_component_names()) outputs.push_back(dir / (name + ".obj"));
+  prepare_folder(dir, outputs, force);
 
   // One part in memory at a time keeps the peak at the largest part (the bus) even at 20 million triangles.
   for (const std::string& name : sample_component_names()) {
     const SamplePart part = build_sample_part(name, res);
-    write_atomically(dir / (name + ".obj"), [&](std::ostream& out) { write_obj(out, part); });
+    write_atomically(dir / (name + ".obj"), [&](std::ostream& out) { write_obj(out, part, "sample-sat.toml"); });
   }
   // The model file goes last: once it exists, every mesh it names is complete.
-  const std::string text = sample_model_toml(res);
-  write_atomically(model, [&](std::ostream& out) { out.write(text.data(), static_cast<std::streamsize>(text.size())); });
+  write_text(model, sample_model_toml(res));
+  return model;
+}
+
+fs::path write_sample_files(const fs::path& dir, const std::string& model_file, const std::string& model_text,
+                            const std::vector<SamplePart>& parts,
+                            const std::vector<std::pair<std::string, std::string>>& texts, bool force) {
+  const fs::path model = dir / model_file;
+  std::vector<fs::path> outputs = {model};
+  for (const SamplePart& p : parts) outputs.push_back(dir / (p.name + ".obj"));
+  for (const auto& t : texts) outputs.push_back(dir / t.first);
+  prepare_folder(dir, outputs, force);
+  for (const SamplePart& p : parts)
+    write_atomically(dir / (p.name + ".obj"), [&](std::ostream& out) { write_obj(out, p, model_file); });
+  for (const auto& [name, text] : texts) write_text(dir / name, text);
+  write_text(model, model_text);  // last: once it exists, every file it names is complete
   return model;
 }
 

@@ -49,7 +49,9 @@ Eigen::Vector3d rotation_vector(const Eigen::Quaterniond& q_ref, const Eigen::Qu
 
 struct TorqueModel {
   env::DisturbanceSetup setup;
-  bool damping = false;
+  // The rate derivatives come from the rigid table: recombined RCD tables drop them (they have no per-material
+  // terms), and the panels' optics do not change drag.
+  const Table* damping = nullptr;
 
   // Every source's torque (N m, body, about the centre of mass) at the state, and the sample behind them.
   std::array<Eigen::Vector3d, kSourceCount> torques(const AttitudeState& st, env::DisturbanceSample* out) const {
@@ -61,7 +63,7 @@ struct TorqueModel {
         t[k] = Eigen::Vector3d::Zero();
         // Omega = w / V: the body rate seen by the flow (docs/simulate.md, "Aerodynamic damping").
         if (damping && d.speed_rel > 0.0)
-          t[k] = d.dynamic_pressure * damping_matrix(*setup.table, d.wind_body) * (st.omega / d.speed_rel);
+          t[k] = d.dynamic_pressure * damping_matrix(*damping, d.wind_body) * (st.omega / d.speed_rel);
       } else {
         t[k] = d.load(kTableSource[k]).torque;
       }
@@ -108,7 +110,7 @@ SimulateResult run_simulation(const SimulationInputs& in, const SimulationSettin
   SimulateResult result;
   const RigidBody& body = in.body;
 
-  TorqueModel model{in.loads, false};
+  TorqueModel model{in.loads, nullptr};
   model.setup.inertia = body.inertia;
   for (int k = 0; k < kSourceCount - 1; ++k)
     if (static_cast<Source>(k) != Source::drag_damping)
@@ -121,8 +123,8 @@ SimulateResult run_simulation(const SimulationInputs& in, const SimulationSettin
   else if (!has_drag_rate(base_table))
     result.damping_note = "the table has no drag_rate channels (build it with --rate-derivatives, about the centre "
                           "of mass)";
-  model.damping = drag_on && s.damping && has_drag_rate(base_table);
-  result.damping_used = model.damping;
+  if (drag_on && s.damping && has_drag_rate(base_table)) model.damping = &base_table;
+  result.damping_used = model.damping != nullptr;
 
   // Control: every panel state's table, recombined once from the basis.
   std::optional<RcdTables> rcd_tables;
@@ -167,6 +169,7 @@ SimulateResult run_simulation(const SimulationInputs& in, const SimulationSettin
     row.v = d.state.v;
     row.lit = d.lit;
     row.density = d.density;
+    row.field_body = d.field_body;
     row.rpy = lvlh_roll_pitch_yaw(st.q_bn, d.state.r, d.state.v);
     const Eigen::Quaterniond q_ref = reference->attitude(attitude_input(orbit, sun, st.t));
     if (s.pointing_axis) {

@@ -70,6 +70,34 @@ facetray::TableData cube_table() {
   return t;
 }
 
+// An analytic dart: drag torque T/q = k_d (x x dir) restores the nose (+x) into the flow, rate derivatives
+// D_T = -d_d (I - x x^T) damp pitch and yaw, zero SRP. Exactly symmetric: a pitch release stays planar.
+constexpr double kDartK = 0.05, kDartD = 40.0, kDartIy = 0.07;  // m^3/rad, m^4, kg m^2
+facetray::TableData dart_table() {
+  facetray::TableData t;
+  t.grid.az_step_deg = 2.0;
+  t.grid.el_step_deg = 2.0;
+  for (const auto& names : {facetray::channel::srp_force, facetray::channel::srp_torque, facetray::channel::drag_force,
+                            facetray::channel::drag_torque})
+    for (const auto& n : names) t.add_channel(n);
+  t.add_channel(facetray::channel::lit_area);
+  for (const auto& n : facetray::channel::drag_rate()) t.add_channel(n);
+  for (int j = 0; j < t.grid.n_el(); ++j)
+    for (int i = 0; i < t.grid.n_az(); ++i) {
+      const Eigen::Vector3d d = t.grid.direction(i, j);
+      const size_t k = t.grid.index(i, j);
+      const Eigen::Vector3d torque = kDartK * Eigen::Vector3d::UnitX().cross(d);
+      for (int a = 0; a < 3; ++a) {
+        t.find(facetray::channel::drag_force[a])[k] = static_cast<float>(-0.1 * d[a]);
+        t.find(facetray::channel::drag_torque[a])[k] = static_cast<float>(torque[a]);
+      }
+      t.find(facetray::channel::lit_area)[k] = 0.05f;
+      t.find("drag_rate.torque.y.y")[k] = static_cast<float>(-kDartD);
+      t.find("drag_rate.torque.z.z")[k] = static_cast<float>(-kDartD);
+    }
+  return t;
+}
+
 std::vector<std::map<std::string, double>> read_csv(const fs::path& path) {
   std::ifstream in(path);
   std::string line;
@@ -109,6 +137,8 @@ class SimulateCli : public ::testing::Test {
     // Gravity-gradient stable with z to nadir: I_x > I_y > I_z, principal axes on the body axes.
     std::ofstream(dir_ / "boom.toml") << head << "[mass]\nmass = 50.0\ninertia = [[120, 0, 0], [0, 100, 0], [0, 0, 20]]\n";
     std::ofstream(dir_ / "massless.toml") << head;
+    facetray::write_exr(dart_table(), dir_ / "dart.exr");
+    std::ofstream(dir_ / "dart.toml") << head << "[mass]\nmass = 4.0\ninertia = [[0.02, 0, 0], [0, 0.07, 0], [0, 0, 0.07]]\n";
   }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
   static std::string base(const std::string& model = "cube.toml") {
@@ -203,6 +233,46 @@ TEST_F(SimulateCli, SrpTumbleBalancesMomentumAndEnergy) {
     impulse += 0.5 * (rows[i].at("t_s") - rows[i - 1].at("t_s")) * (eci_torque(rows[i]) + eci_torque(rows[i - 1]));
   ASSERT_GT(impulse.norm(), 1e-3 * h0.norm());  // the torque matters
   EXPECT_LT(((h1 - h0) - impulse).norm(), 1e-3 * impulse.norm());
+}
+
+// Drag only, circular equatorial orbit (constant q, wind along LVLH x), 3 deg pitch release: the linear damped
+// oscillator I theta'' + (q d / V) theta' + q k theta = 0 gives the frequency sqrt(q k / I) and the amplitude decay
+// q d / (2 I V); without the damping term the amplitude stays.
+TEST_F(SimulateCli, AnalyticDartOscillatesAndDampsAsTheLinearOscillator) {
+  auto peaks = [](const std::vector<std::map<std::string, double>>& rows) {
+    std::vector<std::pair<double, double>> p;  // (t, cone angle) at local maxima, parabola-refined
+    for (size_t i = 1; i + 1 < rows.size(); ++i) {
+      const double a = rows[i - 1].at("pointing_error_deg"), b = rows[i].at("pointing_error_deg"),
+                   c = rows[i + 1].at("pointing_error_deg");
+      if (!(b > a && b >= c)) continue;
+      const double x = 0.5 * (a - c) / (a - 2.0 * b + c);
+      p.push_back({rows[i].at("t_s") + x * (rows[i].at("t_s") - rows[i - 1].at("t_s")), b - 0.25 * (a - c) * x});
+    }
+    return p;
+  };
+  auto slope = [](const std::vector<std::pair<double, double>>& p) {
+    double st = 0, sy = 0, stt = 0, sty = 0, n = double(p.size());
+    for (const auto& [t, a] : p) st += t, sy += std::log(a), stt += t * t, sty += t * std::log(a);
+    return (n * sty - st * sy) / (n * stt - st * st);
+  };
+  const std::string common = "simulate " + quoted(dir_ / "dart.exr") + " --model " + quoted(dir_ / "dart.toml") +
+                             " --epoch 2026-03-20T00:00:00 --quiet --orbit alt=200,i=0 --torques drag" +
+                             " --initial-attitude velocity:axis=+x --initial-offset 0,3,0 --pointing-axis +x" +
+                             " --duration 3000s --step 0.5s --out ";
+  ASSERT_EQ(facetray::test::run_facetray(common + quoted(dir_ / "dart_free.csv") + " --no-damping").status, 0);
+  ASSERT_EQ(facetray::test::run_facetray(common + quoted(dir_ / "dart_damped.csv")).status, 0);
+  const auto free = read_csv(dir_ / "dart_free.csv"), damped = read_csv(dir_ / "dart_damped.csv");
+  const double a = kRe + 200e3, v_rel = std::sqrt(kMu / a) - 7.2921e-5 * a;
+  const double q = 0.5 * free[0].at("density_kg_m3") * v_rel * v_rel;
+  const auto pf = peaks(free), pd = peaks(damped);
+  ASSERT_GE(pf.size(), 10u);
+  // Two cone-angle maxima per period.
+  const double w = 2.0 * M_PI * 0.5 * double(pf.size() - 1) / (pf.back().first - pf.front().first);
+  EXPECT_NEAR(w / std::sqrt(q * kDartK / kDartIy), 1.0, 0.005);
+  const double rate = q * kDartD / (2.0 * kDartIy * v_rel);
+  ASSERT_GT(rate * 3000.0, 0.02) << "the test needs a visible decay";
+  EXPECT_LT(std::abs(slope(pf)), 1e-3 * rate);
+  EXPECT_NEAR(-slope(pd) / rate, 1.0, 0.02);
 }
 
 TEST_F(SimulateCli, BadInputExitsWithTheOptionNamed) {

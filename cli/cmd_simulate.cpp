@@ -100,7 +100,7 @@ void write_csv(const SimulateResult& r, const SimulationSettings& s, const dyn::
                const std::filesystem::path& path) {
   text::write_atomically(path, [&](std::ostream& out) {
     out << "t_s,q_w,q_x,q_y,q_z,w_x_rad_s,w_y_rad_s,w_z_rad_s,roll_deg,pitch_deg,yaw_deg,pointing_error_deg,lit,"
-           "density_kg_m3";
+           "density_kg_m3,b_x_T,b_y_T,b_z_T";
     for (int k = 0; k < kSourceCount; ++k) {
       const std::string n = source_name(static_cast<Source>(k));
       out << "," << n << "_tx_Nm," << n << "_ty_Nm," << n << "_tz_Nm";
@@ -125,6 +125,7 @@ void write_csv(const SimulateResult& r, const SimulationSettings& s, const dyn::
       put(row.pointing_error / kDeg);
       put(row.lit);
       put(row.density);
+      for (int a = 0; a < 3; ++a) put(row.field_body[a]);
       for (const auto& t : row.torque)
         for (int a = 0; a < 3; ++a) put(t[a]);
       if (s.rcd) {

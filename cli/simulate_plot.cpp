@@ -18,10 +18,11 @@ using dyn::kSourceCount;
 using dyn::Source;
 using dyn::source_name;
 
-constexpr int kWidth = 1280, kPanelHeight = 300, kLeft = 110, kRight = 300, kTop = 40, kGap = 50, kScale = 2;
+constexpr int kWidth = 1280, kPanelHeight = 230, kLeft = 110, kRight = 300, kTop = 40, kGap = 50, kScale = 2;
 const Rgb kInk{30, 30, 30}, kGrid{225, 225, 225}, kWhite{255, 255, 255};
 const Rgb kColours[] = {{214, 39, 40}, {31, 119, 180}, {44, 160, 44}, {0, 0, 0},       {148, 103, 189},
                         {255, 127, 14}, {140, 86, 75}, {227, 119, 194}, {127, 127, 127}};
+const Rgb kTotalColour{190, 190, 190};
 
 struct Series {
   std::string label;
@@ -83,7 +84,7 @@ void draw_panel(Image& img, int top, const std::string& title, const std::vector
   draw_text(img, x0, y0 - text_height(kScale) - 4, title, kInk, kScale);
   // Curves, then the legend at the right.
   for (size_t k = 0; k < series.size(); ++k) {
-    const Rgb c = kColours[k % std::size(kColours)];
+    const Rgb c = series[k].label == "total" ? kTotalColour : kColours[k % std::size(kColours)];
     const auto& y = series[k].y;
     for (size_t i = 1; i < y.size(); ++i) {
       const double a = value(y[i - 1]), b = value(y[i]);
@@ -101,22 +102,26 @@ void draw_panel(Image& img, int top, const std::string& title, const std::vector
 void write_simulate_plot(const dyn::SimulateResult& r, const std::filesystem::path& path) {
   const double deg = 180.0 / std::numbers::pi;
   std::vector<double> t;
-  std::vector<Series> angles{{"roll", {}}, {"pitch", {}}, {"yaw", {}}, {"pointing", {}}};
+  std::vector<Series> pointing{{"pointing", {}}};
+  std::vector<Series> angles{{"roll", {}}, {"pitch", {}}, {"yaw", {}}};
   std::vector<Series> rates{{"w_x", {}}, {"w_y", {}}, {"w_z", {}}};
-  std::vector<Series> torques;
-  for (int k = 0; k < kSourceCount; ++k) torques.push_back({source_name(static_cast<Source>(k)), {}});
+  // The total first, so the sources draw over it where one of them is the whole torque.
+  std::vector<Series> torques{{source_name(Source::total), {}}};
+  for (int k = 0; k + 1 < kSourceCount; ++k) torques.push_back({source_name(static_cast<Source>(k)), {}});
   for (const auto& row : r.rows) {
     t.push_back(row.state.t);
+    pointing[0].y.push_back(row.pointing_error * deg);
     for (int a = 0; a < 3; ++a) angles[a].y.push_back(row.rpy[a] * deg);
-    angles[3].y.push_back(row.pointing_error * deg);
     for (int a = 0; a < 3; ++a) rates[a].y.push_back(row.state.omega[a] * deg);
-    for (int k = 0; k < kSourceCount; ++k) torques[k].y.push_back(row.torque[k].norm());
+    torques[0].y.push_back(row.torque[kSourceCount - 1].norm());
+    for (int k = 0; k + 1 < kSourceCount; ++k) torques[k + 1].y.push_back(row.torque[k].norm());
   }
   std::erase_if(torques, [](const Series& s) { return std::all_of(s.y.begin(), s.y.end(), [](double v) { return v == 0.0; }); });
-  Image img(kWidth, kTop + 3 * kPanelHeight + 2 * kGap + 70, kWhite);
-  draw_panel(img, kTop, "attitude vs LVLH and pointing error, deg", t, angles, false, false);
-  draw_panel(img, kTop + kPanelHeight + kGap, "body rate, deg/s", t, rates, false, false);
-  draw_panel(img, kTop + 2 * (kPanelHeight + kGap), "|torque|, N m", t, torques, true, true);
+  Image img(kWidth, kTop + 4 * kPanelHeight + 3 * kGap + 70, kWhite);
+  draw_panel(img, kTop, "pointing error, deg", t, pointing, false, false);
+  draw_panel(img, kTop + (kPanelHeight + kGap), "roll, pitch, yaw vs LVLH (3-2-1), deg", t, angles, false, false);
+  draw_panel(img, kTop + 2 * (kPanelHeight + kGap), "body rate, deg/s", t, rates, false, false);
+  draw_panel(img, kTop + 3 * (kPanelHeight + kGap), "|torque|, N m", t, torques, true, true);
   const std::string xlabel = "t, s";
   draw_text(img, (kLeft + kWidth - kRight - text_width(xlabel, kScale)) / 2, img.height() - text_height(kScale) - 8,
             xlabel, kInk, kScale);

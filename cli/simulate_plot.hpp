@@ -6,8 +6,9 @@
 
 namespace facetray::cli {
 
-// Three stacked panels sharing the time axis: roll, pitch, yaw vs LVLH and the pointing error (deg); the body rates
-// (deg/s); |T| of each source that is not zero throughout (N m, log scale). Written atomically.
+// Four stacked panels sharing the time axis: the pointing error (deg); roll, pitch, yaw vs LVLH (deg); the body
+// rates (deg/s); |T| of the total (grey) and of each source that is not zero throughout (N m, log scale).
+// Written atomically.
 void write_simulate_plot(const dyn::SimulateResult& r, const std::filesystem::path& path);
 
 }  // namespace facetray::cli

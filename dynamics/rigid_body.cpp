@@ -37,6 +37,23 @@ Eigen::Quaterniond kinematic_rate(const Eigen::Quaterniond& q, const Eigen::Vect
   return r;
 }
 
+// odeint's default error norm over the attitude (q, w) only: the impulse and work ride along as integrals the
+// steps do not control, so their tiny magnitudes (N m s, J) never meet the absolute tolerance meant for q and w.
+// Same per-component scale as default_error_checker: eps_abs + eps_rel (|x| + dt |x'|).
+struct AttitudeErrorChecker {
+  using value_type = double;
+  using algebra_type = odeint::array_algebra;
+  double eps_abs = 1e-10, eps_rel = 1e-10;
+  template <class S, class D, class E, class T>
+  double error(algebra_type&, const S& x_old, const D& dxdt_old, E& x_err, T dt) const {
+    double worst = 0.0;
+    for (int i = 0; i < 7; ++i)
+      worst = std::max(worst, std::abs(x_err[i]) /
+                                  (eps_abs + eps_rel * (std::abs(x_old[i]) + std::abs(dt) * std::abs(dxdt_old[i]))));
+    return worst;
+  }
+};
+
 void check_finite(double v, const char* what) {
   if (!std::isfinite(v)) throw InputError(std::string("attitude propagator: ") + what + " is not finite");
 }
@@ -124,12 +141,15 @@ void AttitudePropagator::advance(AttitudeState& state, double t_end, const std::
     return s;
   };
 
-  // Dormand-Prince 5(4) with the step-size controller make_dense_output builds (error checker with abs/rel
-  // tolerances, step adjuster capped at max_step), driven step by step: dense_output_runge_kutta keeps its state
+  // Dormand-Prince 5(4) with odeint's step-size controller (the error norm over q and w, step adjuster capped at
+  // max_step), driven step by step: dense_output_runge_kutta keeps its state
   // and FSAL derivative private, so renormalising q there would need initialize() and one more torque evaluation
   // per step. Here the accepted state is renormalised and its derivative rescaled instead (6 evaluations a step).
-  auto controlled = odeint::make_controlled(settings_.abs_tolerance, settings_.rel_tolerance, settings_.max_step,
-                                            odeint::runge_kutta_dopri5<State>());
+  using Stepper = odeint::runge_kutta_dopri5<State>;
+  odeint::controlled_runge_kutta<Stepper, AttitudeErrorChecker,
+                                 odeint::default_step_adjuster<double, double>>
+      controlled(AttitudeErrorChecker{settings_.abs_tolerance, settings_.rel_tolerance},
+                 odeint::default_step_adjuster<double, double>(settings_.max_step));
   State x = {state.q_bn.w(), state.q_bn.x(), state.q_bn.y(), state.q_bn.z(),
              state.omega.x(), state.omega.y(), state.omega.z(), state.impulse.x(), state.impulse.y(),
              state.impulse.z(), state.work};

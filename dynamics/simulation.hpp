@@ -44,6 +44,7 @@ struct SimulateRow {
   Eigen::Vector3d rpy = Eigen::Vector3d::Zero();  // rad, relative to LVLH (3-2-1)
   double pointing_error = 0.0;                    // rad, to the reference law
   double lit = 1.0, density = 0.0;
+  Eigen::Vector3d field_body = Eigen::Vector3d::Zero();  // T, geomagnetic field in body axes (0 with mag off)
   std::array<Eigen::Vector3d, kSourceCount> torque{};  // N m, body, about the centre of mass
   unsigned rcd_state = 0;
   Eigen::Vector3d rcd_command = Eigen::Vector3d::Zero();  // N m, body

@@ -268,6 +268,7 @@ void run_simulate(const SimulateOptions& o) {
         {"torque_work_J", last.work},
         {"energy_relative_change", std::isfinite(energy_change) ? nlohmann::json(energy_change) : nlohmann::json()},
         {"energy_balance_error", energy_balance},
+        {"energy_balance_J", e1 - e0 - last.work},
         {"steps", r.steps},
         {"torque_evaluations", r.evaluations},
         {"wall_s", r.wall_seconds},
@@ -292,7 +293,8 @@ void run_simulate(const SimulateOptions& o) {
             << h1.x() << ", " << h1.y() << ", " << h1.z() << "], |H| " << h1.norm() << "\n"
             << "  change vs integrated torque: relative difference " << impulse_error << "\n"
             << "energy (J): initial " << e0 << ", final " << e1 << " (relative change " << energy_change
-            << "); torque work " << last.work << ", balance error " << energy_balance << " of the larger energy\n";
+            << "); torque work " << last.work << ", balance error " << e1 - e0 - last.work << " J ("
+            << energy_balance << " of the larger energy)\n";
   if (!o.out.empty()) std::cout << "history written to " << o.out << "\n";
   if (!o.plot.empty()) std::cout << "plot written to " << o.plot << "\n";
 }

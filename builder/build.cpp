@@ -67,7 +67,7 @@ BuildPlan plan_build(const Geometry& geometry, const SolverSettings& settings, c
   const ModelSpec& spec = geometry.spec;
   BuildPlan p(cfg.grid);
   const size_t U = p.unique();
-  p.channels = table_channels(spec, settings.basis);
+  p.channels = table_channels(spec, settings.basis, settings.rate_derivatives);
   p.hash = model_hash(spec, settings);
   const std::string scope =
       cfg.shard.active() ? "shard " + cfg.shard.text() + "; " + kPartitionRecipe : std::string(kScopeAll);
@@ -257,7 +257,7 @@ BuildOutcome build_table(const Geometry& geometry, SolverSettings settings, cons
             const size_t u = todo[k];
             const DirectionResult res = solver.solve(nodes.direction(u));
             if (!res.tolerance_met) untolerated.fetch_add(1, std::memory_order_relaxed);
-            direction_values(res, settings.basis, plan.values.data() + u * C);
+            direction_values(res, settings.basis, plan.values.data() + u * C, settings.rate_derivatives);
             plan.done[u].store(1, std::memory_order_release);  // publishes the values to the checkpoint writer
             nodes_done.fetch_add(nodes.multiplicity(u), std::memory_order_relaxed);
             solved.fetch_add(1, std::memory_order_relaxed);

@@ -215,7 +215,7 @@ struct Finished {
 };
 
 void run_worker(const MpiSession& mpi, const Solver& solver, const GridNodes& nodes, size_t C, bool basis,
-                int threads) {
+                bool rate, int threads) {
   TilePool pool;
   std::mutex out_m;
   std::vector<Finished> outbox;
@@ -224,7 +224,7 @@ void run_worker(const MpiSession& mpi, const Solver& solver, const GridNodes& no
     f.tile = t;
     f.values.assign(t.size() * C, 0.0f);
     for (size_t k = 0; k < t.size(); ++k) {
-      direction_values(results[k], basis, f.values.data() + k * C);
+      direction_values(results[k], basis, f.values.data() + k * C, rate);
       if (!results[k].tolerance_met) ++f.untolerated;
     }
     std::lock_guard<std::mutex> l(out_m);
@@ -331,9 +331,9 @@ BuildOutcome build_table_mpi(const MpiSession& mpi, const std::function<RankSetu
 
   std::optional<GridNodes> own_nodes;
   const GridNodes& nodes = rank == 0 ? plan->nodes : own_nodes.emplace(cfg.grid);
-  const size_t C = table_channels(rs.geometry->spec, rs.settings.basis).size();
+  const size_t C = table_channels(rs.geometry->spec, rs.settings.basis, rs.settings.rate_derivatives).size();
   if (rank != 0) {
-    run_worker(mpi, *solver, nodes, C, rs.settings.basis, threads);
+    run_worker(mpi, *solver, nodes, C, rs.settings.basis, rs.settings.rate_derivatives, threads);
     const int status = broadcast(0);
     if (status != 0) throw RankExit{status};
     BuildOutcome out;
@@ -359,7 +359,7 @@ BuildOutcome build_table_mpi(const MpiSession& mpi, const std::function<RankSetu
     pool.close(false);  // nothing more will come; take() ends when it is empty
   }
   std::atomic<size_t> nodes_done{p.resumed}, solved{0}, untolerated{0};
-  const bool basis = rs.settings.basis;
+  const bool basis = rs.settings.basis, rate = rs.settings.rate_derivatives;
   auto record = [&](size_t u) {
     p.done[u].store(1, std::memory_order_release);
     nodes_done.fetch_add(nodes.multiplicity(u), std::memory_order_relaxed);
@@ -371,7 +371,7 @@ BuildOutcome build_table_mpi(const MpiSession& mpi, const std::function<RankSetu
   {
     SolverThreads local(threads, *solver, nodes, pool, [&](const Tile& t, const std::vector<DirectionResult>& r) {
       for (size_t k = 0; k < t.size(); ++k) {
-        direction_values(r[k], basis, p.values.data() + t[k] * C);
+        direction_values(r[k], basis, p.values.data() + t[k] * C, rate);
         if (!r[k].tolerance_met) untolerated.fetch_add(1, std::memory_order_relaxed);
         record(static_cast<size_t>(t[k]));
       }

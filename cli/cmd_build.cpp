@@ -1,5 +1,6 @@
-// `facetray build MODEL --step DEG --out FILE.exr [--shard K/N] [--threads N] [--resume] [--basis]`: the attitude
-// table (docs/building-tables.md), one shard of it, or under mpirun one table over every rank (docs/cluster.md).
+// `facetray build MODEL --step DEG --out FILE.exr [--shard K/N] [--threads N] [--resume] [--basis]
+// [--rate-derivatives]`: the attitude table (docs/building-tables.md), one shard of it, or under mpirun one table
+// over every rank (docs/cluster.md).
 // Ctrl-C / SIGTERM stop cleanly with a checkpoint and exit status 130 / 143.
 #include <atomic>
 #include <csignal>
@@ -28,6 +29,7 @@ struct BuildOptions {
   int threads = 0;
   bool resume = false;
   bool basis = false;
+  bool rate_derivatives = false;  // the 18 drag_rate.* channels (docs/table-format.md)
   bool quiet = false;
   RayOptions rays;
   double checkpoint_interval = 5.0;
@@ -76,6 +78,7 @@ std::string resume_command(const BuildOptions& o) {
   if (!o.shard.empty()) c += " --shard " + o.shard;
   c += " --out " + o.out;
   if (o.basis) c += " --basis";
+  if (o.rate_derivatives) c += " --rate-derivatives";
   return c + ray_options_text(o.rays) + " --resume";
 }
 
@@ -106,7 +109,7 @@ void announce(const BuildOptions& o, const ModelSpec& spec, const Grid& grid, co
   const GridNodes nodes(grid);
   std::cerr << "build: " << spec.name << ": " << grid.n_az() << " x " << grid.n_el() << " = " << grid.size()
             << " directions (" << nodes.unique_count() << " to solve; the poles and +-180 deg repeat), "
-            << table_channels(spec, o.basis).size() << " channels -> " << o.out
+            << table_channels(spec, o.basis, o.rate_derivatives).size() << " channels -> " << o.out
             << (shard.active() ? " (shard " + shard.text() + ", for `facetray merge`)" : "")
             << (ranks > 1 ? " on " + std::to_string(ranks) + " MPI ranks" : "") << "\n";
 }
@@ -164,6 +167,7 @@ void run(const BuildOptions& o) {
       rs.geometry = std::make_unique<Geometry>(load_geometry(o.model));
       rs.settings = solver_settings(rs.geometry->spec, o.rays);
       rs.settings.basis = o.basis;
+      rs.settings.rate_derivatives = o.rate_derivatives;
       if (mpi.rank() == 0) {
         for (const auto& w : rs.geometry->warnings) std::cerr << "facetray: warning: " << w << "\n";
         if (!o.quiet) announce(o, rs.geometry->spec, grid, shard, mpi.size());
@@ -184,6 +188,7 @@ void run(const BuildOptions& o) {
   const Geometry geometry = load_geometry(o.model);
   SolverSettings settings = solver_settings(geometry.spec, o.rays);
   settings.basis = o.basis;
+  settings.rate_derivatives = o.rate_derivatives;
   for (const auto& w : geometry.warnings) std::cerr << "facetray: warning: " << w << "\n";
   if (!o.quiet) announce(o, geometry.spec, grid, shard, 1);
   BuildOutcome r;
@@ -209,6 +214,8 @@ const Command build_command("build", "Build the attitude table of a model over a
                  "divided by the ranks on the machine)");
   sub.add_flag("--resume", o->resume, "Continue from the checkpoint FILE.partial left by an interrupted build");
   sub.add_flag("--basis", o->basis, "Also store per-material basis channels (recombine for new coefficients)");
+  sub.add_flag("--rate-derivatives", o->rate_derivatives,
+               "Also store the 18 drag_rate.* channels: d(F/q) and d(T/q) per unit omega / V (aerodynamic damping)");
   add_ray_options(sub, o->rays);
   sub.add_option("--checkpoint-interval", o->checkpoint_interval, "Seconds between checkpoints (default 5)");
   sub.add_flag("--quiet", o->quiet, "No progress output");

@@ -1,7 +1,10 @@
 // `facetray solve MODEL --dir X,Y,Z [--dir ...] [--dirs FILE] [--json] [--format basilisk-xml --out FILE
-// [--solar-flux W_m2]]`: ray-traced SRP and drag per direction, optionally as Basilisk's lookup XML too.
+// [--solar-flux W_m2]] [--rate-derivatives] [--body-rate X,Y,Z --speed V]`: ray-traced SRP and drag per
+// direction, optionally as Basilisk's lookup XML too; the drag's rate derivatives, or the drag of a rotating body.
+#include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 
 #include "cli/command.hpp"
 #include "cli/directions.hpp"
@@ -28,7 +31,29 @@ struct SolveOptions {
   std::string format, out;                 // --format basilisk-xml --out FILE: the results as a lookup file too
   double solar_flux = env::kSolarFlux1AU;  // W/m^2 at 1 AU, basilisk-xml only
   bool solar_flux_given = false;
+  bool rate_derivatives = false;  // report d(F/q)/dOmega and d(T/q)/dOmega (docs/physics.md)
+  std::string body_rate;          // "X,Y,Z" rad/s, body axes; needs --speed
+  std::optional<double> speed;    // m/s, V of the centre of mass relative to the air
 };
+
+// Omega = omega / V (1/m) from --body-rate and --speed, or nullopt without --body-rate.
+std::optional<Eigen::Vector3d> body_rate_over_speed(const SolveOptions& o) {
+  if (o.body_rate.empty()) {
+    if (o.speed) throw InputError("--speed: applies to --body-rate only");
+    return std::nullopt;
+  }
+  const Eigen::Vector3d omega = parse_vector(o.body_rate, "--body-rate");  // InputError if malformed / non-finite
+  if (!o.speed) throw InputError("--body-rate: needs --speed V (m/s, the speed relative to the air)");
+  if (!(std::isfinite(*o.speed) && *o.speed > 0.0))
+    throw InputError("--speed " + text::shortest(*o.speed) + ": expected a positive finite speed in m/s");
+  return Eigen::Vector3d(omega / *o.speed);
+}
+
+nlohmann::json matrix_json(const Eigen::Matrix3d& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int i = 0; i < 3; ++i) rows.push_back(vec_json(m.row(i).transpose()));
+  return rows;
+}
 
 // The option combinations, checked before any ray is cast; returns P at 1 AU (0 without --format).
 double check_output_options(const SolveOptions& o) {
@@ -68,7 +93,7 @@ nlohmann::json result_json(const DirectionResult& r) {
             {"retained_standard_error", r.energy.retained_standard_error}}}};
 }
 
-void print_text(const DirectionResult& r) {
+void print_text(const DirectionResult& r, bool rate) {
   auto v = [](const Eigen::Vector3d& x) {
     std::ostringstream s;
     s << std::setprecision(6) << "[" << x.x() << ", " << x.y() << ", " << x.z() << "]";
@@ -81,14 +106,24 @@ void print_text(const DirectionResult& r) {
             << "   (error " << std::setprecision(3) << r.err_drag_force << " m^2)\n"
             << "  lit area " << std::setprecision(6) << r.lit_area << " m^2, " << r.rays << " rays, up to "
             << r.deepest_stack << " hits along one ray (" << to_string(r.method) << ")\n";
+  if (!rate) return;
+  auto m = [&](const Eigen::Matrix3d& x) {
+    return "[" + v(x.row(0)) + ", " + v(x.row(1)) + ", " + v(x.row(2)) + "]";
+  };
+  std::cout << "  drag rate  d(F/q)/dOmega " << m(r.drag_rate.force) << " m^3\n"
+            << "             d(T/q)/dOmega " << m(r.drag_rate.torque) << " m^4   (Omega = omega / V)\n";
 }
 
 void run(const SolveOptions& o) {
   const double pressure = check_output_options(o);
+  body_rate_over_speed(o);  // bad --body-rate / --speed input fails before the model is read
   const auto directions = parse_directions(o.dirs, o.dirs_file);
   if (directions.empty()) throw InputError("solve: give at least one direction with --dir X,Y,Z or --dirs FILE");
   const Geometry geometry = load_geometry(o.model);
-  const Solver solver(geometry, solver_settings(geometry.spec, o.rays));
+  SolverSettings settings = solver_settings(geometry.spec, o.rays);
+  settings.rate_derivatives = o.rate_derivatives;
+  settings.body_rate = body_rate_over_speed(o);
+  const Solver solver(geometry, settings);
   for (const auto& w : geometry.warnings) std::cerr << "facetray: warning: " << w << "\n";
   nlohmann::json results = nlohmann::json::array();
   std::vector<BasiliskEntry> entries;
@@ -100,8 +135,11 @@ void run(const SolveOptions& o) {
                    "budget); the error reported is the estimate reached\n";
     if (o.json) {
       results.push_back(result_json(r));
+      if (o.rate_derivatives)
+        results.back()["drag_rate"] = {{"force", matrix_json(r.drag_rate.force)},
+                                       {"torque", matrix_json(r.drag_rate.torque)}};
     } else {
-      print_text(r);
+      print_text(r, o.rate_derivatives);
     }
   }
   if (o.json) std::cout << nlohmann::json{{"results", results}}.dump(2) << "\n";
@@ -133,6 +171,11 @@ const Command solve_command("solve", "Ray-trace SRP and drag forces and torques 
   CLI::Option* flux = sub.add_option("--solar-flux", o->solar_flux,
                                      "Solar flux at 1 AU, W/m^2 (basilisk-xml: force = flux / c * force/P)")
                           ->capture_default_str();
+  sub.add_flag("--rate-derivatives", o->rate_derivatives,
+               "Also report drag_rate: d(F/q)/dOmega (m^3) and d(T/q)/dOmega (m^4), Omega = omega / V");
+  sub.add_option("--body-rate", o->body_rate,
+                 "Body rate X,Y,Z, rad/s, body axes: drag at the local flow dir + omega/V x (x - p) (needs --speed)");
+  sub.add_option("--speed", o->speed, "Speed V relative to the air, m/s (with --body-rate)");
   add_ray_options(sub, o->rays);
   sub.callback([o, flux] {
     o->solar_flux_given = flux->count() > 0;

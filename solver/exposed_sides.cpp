@@ -46,19 +46,21 @@ void check_emissivities(const Geometry& g) {
   }
 }
 
-std::vector<SideGroup> group_exposed_sides(const Geometry& g) {
+std::vector<SideGroup> group_exposed_sides(const Geometry& g, std::vector<uint32_t>* side_group) {
   // Coplanar facets of one material share a normal to rounding: quantise so a flat panel becomes one group.
   // The last key tells re-emitting sides apart by what their other side is (0 for every side that does not).
   using Key = std::tuple<long long, long long, long long, uint16_t, uint32_t>;
   std::map<Key, size_t> index;
   std::vector<SideGroup> groups;
   const Eigen::Vector3d ref = g.spec.reference_point;
+  if (side_group) side_group->assign(2 * g.size(), UINT32_MAX);
   auto add = [&](const Eigen::Vector3d& n, uint16_t mat, double area, const Eigen::Vector3d& centroid, Emission e,
-                 uint32_t emission_key) {
+                 uint32_t emission_key, size_t side) {
     const double q = 1e9;
     Key key{std::llround(n.x() * q), std::llround(n.y() * q), std::llround(n.z() * q), mat, emission_key};
     auto [it, inserted] = index.emplace(key, groups.size());
     if (inserted) groups.push_back({Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0, mat, e});
+    if (side_group) (*side_group)[side] = uint32_t(it->second);
     SideGroup& s = groups[it->second];
     s.normal += area * n;
     s.moment += area * (centroid - ref);
@@ -74,7 +76,7 @@ std::vector<SideGroup> group_exposed_sides(const Geometry& g) {
       const Emission e = side_emission(g, i, front);
       const uint16_t mat = front ? g.front_material[i] : g.back_material(i);
       const uint32_t other = g.two_sided[i] ? (front ? g.back_material(i) : g.front_material[i]) : 0xFFFFu;
-      add(front ? n : Eigen::Vector3d(-n), mat, area, centroid, e, e.any() ? 1u + other : 0u);
+      add(front ? n : Eigen::Vector3d(-n), mat, area, centroid, e, e.any() ? 1u + other : 0u, 2 * i + (front ? 0 : 1));
     }
   }
   for (auto& s : groups) s.normal.normalize();

@@ -28,6 +28,9 @@ struct Accumulator {
   static constexpr int kBase = 20;
   static constexpr int kPerMaterial = 24;  // absorb, specular, diffuse, drag: force + torque each
   static int size(bool basis, size_t materials) { return kBase + (basis ? kPerMaterial * int(materials) : 0); }
+  // With SolverSettings::rate_derivatives, 18 more after those: d(F/q)/dOmega then d(T/q)/dOmega, row-major 3x3;
+  // they start at size(basis, materials), and a body rate's 6 follow them (RateLayout, solver/drag_rate.hpp).
+  static constexpr int kRateSlots = 18;
 };
 
 // What a lit facet side re-emits of the power it absorbs (thermal = "equilibrium"): the fraction `own` from the
@@ -55,7 +58,9 @@ struct SideGroup {
   Emission emission;
 };
 
-std::vector<SideGroup> group_exposed_sides(const Geometry& g);
+// side_group (optional): for each triangle side, 2 tri + (front ? 0 : 1), the index of its group, or UINT32_MAX
+// for a side that is not exposed (solver/drag_rate.cpp needs it to find a ray hit's group).
+std::vector<SideGroup> group_exposed_sides(const Geometry& g, std::vector<uint32_t>* side_group = nullptr);
 
 // Adds, for one exposed side of normal n (c = n.dir) with projected area a_proj, the SRP and drag force and
 // torque about the reference point with lever `arm` (x sign). Used for group sums (sign = +1, arm = centroid)

@@ -2,6 +2,7 @@
 // Each formula lives here once, with its literature reference; the solver only sums these per facet.
 #include "solver/facet_laws.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -209,6 +210,44 @@ Eigen::Vector3d facet_drag(const DragEnvironment& env, const Material& m, const 
   const double sin_delta = tangential.norm();
   const Eigen::Vector3d t = sin_delta > 1e-12 ? Eigen::Vector3d(tangential / sin_delta) : Eigen::Vector3d::Zero();
   return area * (ps.ctau * t - ps.cp * n);
+}
+
+Eigen::Vector3d facet_drag_local(const DragEnvironment& env, const Material& m, const Eigen::Vector3d& n,
+                                 const Eigen::Vector3d& u, double area) {
+  const double speed = u.norm();  // local speed / V
+  if (!(speed > 0.0)) return Eigen::Vector3d::Zero();
+  DragEnvironment local = env;
+  local.speed_ratio = env.speed_ratio * speed;  // s = V |u| / c_mp: T_i follows inside the laws
+  // Per unit q of the reference point: the local dynamic pressure is |u|^2 q.
+  return speed * speed * facet_drag(local, m, n, u / speed, area);
+}
+
+Eigen::Matrix3d facet_drag_jacobian(const DragEnvironment& env, const Material& m, const Eigen::Vector3d& n,
+                                    const Eigen::Vector3d& dir) {
+  const double c = n.dot(dir);
+  switch (env.model) {
+    case DragModel::flat_plate:
+      // h(u) = -C_D (n.u) u for n.u > 0: dh/du = -C_D (u n^T + (n.u) I).
+      if (!(c > 0.0)) return Eigen::Matrix3d::Zero();
+      return -m.drag_cd * (dir * n.transpose() + c * Eigen::Matrix3d::Identity());
+    case DragModel::newton:
+      // h(u) = -2 (n.u)^2 n for n.u > 0: dh/du = -4 (n.u) n n^T.
+      if (!(c > 0.0)) return Eigen::Matrix3d::Zero();
+      return -4.0 * c * n * n.transpose();
+    case DragModel::sentman:
+    case DragModel::schaaf_chambre:
+    case DragModel::cook: break;
+  }
+  // Central difference: truncation ~ eps^2 |h'''| / 6 with |h'''| ~ s^3 (erf / exp of s c), rounding ~ 1e-16 / eps,
+  // and sin(delta) = sqrt(1 - c^2) loses ~1e-16 / eps^2 relative at normal incidence: eps = 1e-4 / max(1, s) keeps
+  // all three near or below 1e-6 relative for s up to ~20.
+  const double eps = 1e-4 / std::max(1.0, env.speed_ratio);
+  Eigen::Matrix3d J;
+  for (int j = 0; j < 3; ++j) {
+    const Eigen::Vector3d e = eps * Eigen::Vector3d::Unit(j);
+    J.col(j) = (facet_drag_local(env, m, n, dir + e, 1.0) - facet_drag_local(env, m, n, dir - e, 1.0)) / (2.0 * eps);
+  }
+  return J;
 }
 
 }  // namespace facetray::physics

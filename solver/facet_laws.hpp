@@ -81,4 +81,15 @@ std::optional<DragModel> drag_model_from_string(const std::string& name);
 Eigen::Vector3d facet_drag(const DragEnvironment& env, const Material& m, const Eigen::Vector3d& n,
                            const Eigen::Vector3d& dir, double area);
 
+// Drag per unit q of the reference point on a facet side that meets the local relative flow V u, u not unit
+// (a rotating body: u = dir + Omega x (x - p), docs/physics.md "Aerodynamic rate derivatives"): |u|^2 times
+// facet_drag at the local direction u/|u| and, for the thermal models, at the local speed ratio s |u|.
+Eigen::Vector3d facet_drag_local(const DragEnvironment& env, const Material& m, const Eigen::Vector3d& n,
+                                 const Eigen::Vector3d& u, double area);
+
+// d(facet_drag_local per unit area)/du at u = dir (unit): analytic for flat_plate and newton, a central
+// difference of facet_drag_local for the gas-surface laws and Cook (step 1e-4 / max(1, s), docs/physics.md).
+Eigen::Matrix3d facet_drag_jacobian(const DragEnvironment& env, const Material& m, const Eigen::Vector3d& n,
+                                    const Eigen::Vector3d& dir);
+
 }  // namespace facetray::physics

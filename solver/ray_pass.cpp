@@ -14,6 +14,7 @@
 #include <memory>
 #include <mutex>
 
+#include "solver/drag_rate.hpp"
 #include "solver/exposed_sides.hpp"
 #include "solver/footprint.hpp"
 #include "solver/light_chains.hpp"
@@ -49,6 +50,7 @@ struct Evaluator {
   int k;
   bool thermal;                 // some material re-emits (side_emission is then looked up per side)
   const LightChains* chains;    // first_hit only: follow the lit side's light on; nullptr = the classic law
+  const RateLayout* rate;       // rate terms beside the drag (solver/drag_rate.hpp); nullptr = none
 
   Emission emission(uint32_t prim, bool front) const { return thermal ? side_emission(g, prim, front) : Emission{}; }
 
@@ -86,6 +88,7 @@ struct Evaluator {
         const Eigen::Vector3d arm = origin - double(h[i].t) * f.dir - g.spec.reference_point;
         add_side(vals, basis, f.dir, n, cs, 1.0 / cs, arm, g.spec.materials[mat], mat, env, 1.0,
                  emission(prim, front));
+        if (rate) add_rate_point(vals, *rate, env, g.spec.materials[mat], f.dir, n, 1.0 / cs, arm, 2 * prim + !front);
         // |1 keeps a shadowed ray's signature nonzero, so 0 always means "nothing behind the lit surface".
         sig = mix(sig ^ (uint64_t(g.component(prim)) << 40) ^ (uint64_t(mat) << 24) ^ normal_bucket(n)) | 1;
       }
@@ -129,6 +132,7 @@ struct Evaluator {
     const Eigen::Vector3d arm = origin - double(h[size_t(lit)].t) * f.dir - g.spec.reference_point;
     const Emission e = emission(prim, front);
     add_side(vals, basis, f.dir, n, cs, 1.0 / cs, arm, g.spec.materials[mat], mat, env, 1.0, e);
+    if (rate) add_rate_point(vals, *rate, env, g.spec.materials[mat], f.dir, n, 1.0 / cs, arm, 2 * prim + !front);
     const uint64_t sig = mix((uint64_t(g.component(prim)) << 40) ^ (uint64_t(mat) << 24) ^ normal_bucket(n));
     if (!chains) return sig | 1;
     // Where the reflected image changes (the specular path meets another part) is an edge to refine too.
@@ -253,11 +257,12 @@ size_t ray_pass_bytes(double radius, double pixel, int k) {
 RayPassResult ray_pass(const RayPassInput& in) {
   const Scene& scene = *in.scene;
   const Geometry& g = scene.geometry();
-  const int k = Accumulator::size(in.basis, g.spec.materials.size());
+  const int k = Accumulator::size(in.basis, g.spec.materials.size()) + (in.rate ? in.rate->slots() : 0);
 
   const Frame f = rays::make_frame(scene, in.dir, in.pixel, in.seed);
   const Evaluator eval{g, *in.env, f, in.basis, k, in.thermal,
-                       in.method == RayMethod::first_hit ? in.chains : nullptr};
+                       in.method == RayMethod::first_hit ? in.chains : nullptr,
+                       in.rate && in.rate->any() ? in.rate : nullptr};
   const int n = f.n;
   const size_t tiles = size_t(f.tiles_x) * f.tiles_x;
   std::unique_ptr<PixelArrays> arrays = pool().take();

@@ -23,6 +23,7 @@ enum class RayMethod : uint8_t {
 
 class Footprint;
 class LightChains;
+struct RateLayout;
 
 struct RayPassResult {
   std::vector<double> sum;     // Accumulator layout; what it means depends on RayMethod
@@ -47,6 +48,9 @@ struct RayPassInput {
   bool basis = false;
   bool parallel = true;
   uint64_t seed = 0;
+  // Rate derivatives or body-rate drag at every hit that takes drag (solver/drag_rate.hpp); nullptr = neither,
+  // and no extra work per hit.
+  const RateLayout* rate = nullptr;
 };
 
 RayPassResult ray_pass(const RayPassInput& in);

@@ -13,6 +13,7 @@
 #include <cmath>
 
 #include "geometry/scene.hpp"
+#include "solver/drag_rate.hpp"
 #include "solver/exposed_sides.hpp"
 #include "solver/footprint.hpp"
 #include "solver/light_chains.hpp"
@@ -25,6 +26,8 @@ struct Solver::DragTables {
   physics::DragEnvironment env;
   std::vector<SideGroup> groups;
   std::unique_ptr<FacingArea> facing;
+  RateLayout rate;                        // where the rate terms sit; rate.any() only when asked for
+  std::unique_ptr<DragRateSurface> rate_surface;  // their unshadowed sums (rate.any())
 };
 
 const char* to_string(SolverMethod m) {
@@ -86,12 +89,21 @@ Solver::Solver(const Geometry& geometry, SolverSettings settings)
   drag_->env = physics::resolve_drag(geometry.spec.drag, geometry.spec.file.string());
   // The BVH build's temporary arrays peak higher than the groups; build it first so the two peaks never add.
   scene_ = std::make_unique<Scene>(geometry);
-  drag_->groups = group_exposed_sides(geometry);
+  drag_->rate = rate_layout(Accumulator::size(settings_.basis, geometry.spec.materials.size()),
+                            settings_.rate_derivatives, settings_.body_rate);
+  if (drag_->rate.any()) {
+    std::vector<uint32_t> side_group;
+    drag_->groups = group_exposed_sides(geometry, &side_group);
+    drag_->rate_surface =
+        std::make_unique<DragRateSurface>(geometry, drag_->groups, std::move(side_group), drag_->env);
+  } else {
+    drag_->groups = group_exposed_sides(geometry);
+  }
   drag_->facing = std::make_unique<FacingArea>(drag_->groups);
   footprint_ = std::make_unique<Footprint>(geometry);
   if (settings_.bounces > 0)
     chains_ = std::make_unique<LightChains>(*scene_, ChainSettings{settings_.bounces, settings_.diffuse_samples});
-  const int k = Accumulator::size(settings_.basis, geometry.spec.materials.size());
+  const int k = Accumulator::size(settings_.basis, geometry.spec.materials.size()) + drag_->rate.slots();
   if (settings_.pixel > 0.0 && double(ray_pass_bytes(scene_->radius(), settings_.pixel, k)) > settings_.max_pass_bytes)
     throw InputError("[rays] pixel: " + std::to_string(settings_.pixel) + " m on a model of radius " +
                      std::to_string(scene_->radius()) + " m needs " +
@@ -158,7 +170,14 @@ DirectionResult Solver::solve(const Eigen::Vector3d& dir_in) const {
   if (!std::isfinite(len) || len == 0.0) throw InputError("direction must be a finite nonzero vector");
   const Eigen::Vector3d dir = dir_in / len;
   const auto& materials = geometry_.spec.materials;
-  const int k = Accumulator::size(settings_.basis, materials.size());
+  RateLayout rate = drag_->rate;  // this direction's: with its groups' J where the law's J is a difference
+  std::vector<Eigen::Matrix3d> jacobians;
+  if (rate.derivatives >= 0 && jacobian_per_group(drag_->env)) {
+    drag_->rate_surface->jacobians(drag_->env, dir, settings_.parallel, jacobians);
+    rate.group_jacobians = &jacobians;
+    rate.side_group = &drag_->rate_surface->side_group();
+  }
+  const int k = Accumulator::size(settings_.basis, materials.size()) + rate.slots();
 
   RayPassInput in;
   in.scene = scene_.get();
@@ -172,6 +191,7 @@ DirectionResult Solver::solve(const Eigen::Vector3d& dir_in) const {
   in.basis = settings_.basis;
   in.parallel = settings_.parallel;
   in.seed = settings_.seed;
+  if (rate.any()) in.rate = &rate;
   const double R = scene_->radius();
   // With a tolerance, `pixel` (or R/64) is where the search starts; without one it is the pixel used.
   const bool by_tolerance = settings_.tolerance > 0.0;
@@ -204,9 +224,11 @@ DirectionResult Solver::solve(const Eigen::Vector3d& dir_in) const {
   // exact_sum: the whole unshadowed sum, from which the pass subtracts. first_hit: only the lee sides a thermal
   // drag model loads, which no ray meets (none for the other laws).
   std::vector<double> base(k, 0.0);
-  if (method == SolverMethod::exact_sum || drag_->env.acts_on_lee_side())
+  if (method == SolverMethod::exact_sum || drag_->env.acts_on_lee_side()) {
     sum_groups(drag_->groups, materials, settings_.basis, drag_->env, dir, settings_.parallel, base.data(),
                method == SolverMethod::first_hit);
+    if (rate.any()) drag_->rate_surface->sum(rate, drag_->env, dir, method == SolverMethod::first_hit, base.data());
+  }
 
   bool met = true;
   std::vector<double> total(k);
@@ -265,6 +287,14 @@ DirectionResult Solver::solve(const Eigen::Vector3d& dir_in) const {
       r.basis[m].specular = {vec(b + 6), vec(b + 9)};
       r.basis[m].diffuse = {vec(b + 12), vec(b + 15)};
       r.basis[m].drag = {vec(b + 18), vec(b + 21)};
+    }
+  }
+  if (rate.derivatives >= 0) r.drag_rate = read_drag_rate(total.data() + rate.derivatives);
+  if (rate.body >= 0) {
+    // The body rate's change of the drag; a zero change leaves the bits of the drag at dir (even a -0.0).
+    for (int a = 0; a < 3; ++a) {
+      if (total[rate.body + a] != 0.0) r.drag.force[a] += total[rate.body + a];
+      if (total[rate.body + 3 + a] != 0.0) r.drag.torque[a] += total[rate.body + 3 + a];
     }
   }
   return r;

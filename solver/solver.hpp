@@ -53,6 +53,12 @@ struct SolverSettings {
   // primary hit (0 = Lambertian light is not followed). bounces > 0 needs the first-hit method and no basis.
   int bounces = 0;
   int diffuse_samples = 0;
+  // Aerodynamic rate derivatives (docs/physics.md, "Aerodynamic rate derivatives"): also fill
+  // DirectionResult::drag_rate, d(F/q)/dOmega and d(T/q)/dOmega at Omega = 0, from the same ray hits.
+  bool rate_derivatives = false;
+  // A rotating body: Omega = omega / V (1/m, body axes). When set, the drag is solved with the local flow
+  // u = dir + Omega x (x - p) at every ray hit and surface point, shadows still from dir (a check of drag_rate).
+  std::optional<Eigen::Vector3d> body_rate;
 };
 
 // Where the incident power P lit_area went, as fractions of it (docs/physics.md, "Energy bookkeeping"); they add
@@ -69,7 +75,7 @@ struct EnergyBudget {
 struct DirectionResult {
   Eigen::Vector3d dir = Eigen::Vector3d::Zero();  // unit, body frame, toward the Sun / along v_rel
   Wrench srp;                                     // per unit radiation pressure P
-  Wrench drag;                                    // per unit dynamic pressure q
+  Wrench drag;                                    // per unit dynamic pressure q (at the local flow with a body rate)
   double lit_area = 0.0;                          // m^2, cross-section perpendicular to dir that the rays hit
   uint64_t rays = 0;                              // every ray cast, secondary_rays included
   uint64_t secondary_rays = 0;                    // of the light chains (bounces > 0)
@@ -89,6 +95,7 @@ struct DirectionResult {
   // Standard error (1 sigma) of the diffuse samples, m^2 and m^3; kErrorSigmas times it is in err_srp_*.
   double err_srp_force_monte_carlo = 0.0, err_srp_torque_monte_carlo = 0.0;
   std::vector<MaterialBasis> basis;               // per material, when SolverSettings::basis
+  DragRate drag_rate;                             // m^3, m^4; when SolverSettings::rate_derivatives (else zero)
 };
 
 // The accuracy a model gets when neither it nor the command line sets a pixel or a tolerance: a fixed pixel

@@ -51,18 +51,22 @@ Eigen::Vector3d GridNodes::direction(size_t u) const {
 
 // ------------------------------------------------------------------------------------ channels and values
 
-std::vector<std::string> table_channels(const ModelSpec& spec, bool basis) {
+std::vector<std::string> table_channels(const ModelSpec& spec, bool basis, bool rate_derivatives) {
   std::vector<std::string> out = channel::required();
   out.insert(out.end(), channel::error.begin(), channel::error.end());
-  if (!basis) return out;
-  for (const auto& m : spec.materials)
-    for (const auto& term : channel::basis_terms)
-      for (const char* q : {"force", "torque"})
-        for (int a = 0; a < 3; ++a) out.push_back(channel::basis_channel(m.name, term, q, a));
+  if (basis)
+    for (const auto& m : spec.materials)
+      for (const auto& term : channel::basis_terms)
+        for (const char* q : {"force", "torque"})
+          for (int a = 0; a < 3; ++a) out.push_back(channel::basis_channel(m.name, term, q, a));
+  if (rate_derivatives) {
+    const std::vector<std::string> rate = channel::drag_rate();
+    out.insert(out.end(), rate.begin(), rate.end());
+  }
   return out;
 }
 
-void direction_values(const DirectionResult& r, bool basis, float* out) {
+void direction_values(const DirectionResult& r, bool basis, float* out, bool rate_derivatives) {
   auto put = [&out](const Eigen::Vector3d& v) {
     for (int a = 0; a < 3; ++a) *out++ = static_cast<float>(v[a]);
   };
@@ -74,12 +78,16 @@ void direction_values(const DirectionResult& r, bool basis, float* out) {
   *out++ = static_cast<float>(r.lit_area);
   for (double e : {r.err_srp_force, r.err_srp_torque, r.err_drag_force, r.err_drag_torque})
     *out++ = static_cast<float>(e);
-  if (!basis) return;
-  for (const MaterialBasis& b : r.basis)
-    for (const Wrench* w : {&b.absorb, &b.specular, &b.diffuse, &b.drag}) {  // channel::basis_terms order
-      put(w->force);
-      put(w->torque);
-    }
+  if (basis)
+    for (const MaterialBasis& b : r.basis)
+      for (const Wrench* w : {&b.absorb, &b.specular, &b.diffuse, &b.drag}) {  // channel::basis_terms order
+        put(w->force);
+        put(w->torque);
+      }
+  if (!rate_derivatives) return;
+  for (const Eigen::Matrix3d* m : {&r.drag_rate.force, &r.drag_rate.torque})  // channel::drag_rate() order
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < 3; ++k) *out++ = static_cast<float>((*m)(i, k));
 }
 
 // ------------------------------------------------------------------------------------------ metadata, hash
@@ -93,6 +101,8 @@ std::string solver_settings_json(const SolverSettings& s) {
   // Only when set: tables of the classic law keep the settings, and so the model hash, they always had.
   if (s.bounces > 0) j["bounces"] = s.bounces;
   if (s.bounces > 0 && s.diffuse_samples > 0) j["diffuse_samples"] = s.diffuse_samples;
+  if (s.rate_derivatives) j["rate_derivatives"] = true;
+  if (s.body_rate) j["body_rate"] = {s.body_rate->x(), s.body_rate->y(), s.body_rate->z()};  // omega / V, 1/m
   return j.dump();  // keys sorted, shortest round-trip numbers: deterministic
 }
 

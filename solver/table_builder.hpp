@@ -37,11 +37,12 @@ class GridNodes {
 };
 
 // The table's channel list, in plane order: channel::required(), channel::error, then with basis per material
-// (model order) per term (absorb, specular, diffuse, drag) force x y z then torque x y z.
-std::vector<std::string> table_channels(const ModelSpec& spec, bool basis);
+// (model order) per term (absorb, specular, diffuse, drag) force x y z then torque x y z, then with
+// rate_derivatives channel::drag_rate() (18).
+std::vector<std::string> table_channels(const ModelSpec& spec, bool basis, bool rate_derivatives = false);
 
 // The float values of one direction in table_channels() order (what the table stores for it).
-void direction_values(const DirectionResult& r, bool basis, float* out);
+void direction_values(const DirectionResult& r, bool basis, float* out, bool rate_derivatives = false);
 
 // FNV-1a 64 of the model file's bytes, every component mesh file's bytes (in model order) and the settings that
 // change results (solver_settings_json): 16 lower-case hex digits. Paths are not hashed: moving a model keeps it.
@@ -49,7 +50,8 @@ void direction_values(const DirectionResult& r, bool basis, float* out);
 std::string model_hash(const ModelSpec& spec, const SolverSettings& settings);
 
 // Deterministic JSON (sorted keys) of the settings that change results: pixel (m), tolerance, max_depth,
-// adaptive, jitter, seed, basis. `parallel` is left out: results do not depend on it.
+// adaptive, jitter, seed, basis; rate_derivatives and body_rate only when set. `parallel` is left out: results
+// do not depend on it.
 std::string solver_settings_json(const SolverSettings& s);
 
 // The metadata docs/table-format.md asks of a built table: model_name, model_hash, materials, drag_model,

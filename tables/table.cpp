@@ -44,6 +44,16 @@ void shift_torque(TableData& d, const std::string& force_prefix, const std::stri
   }
 }
 
+// Removes a channel and its plane, if present.
+void drop_channel(TableData& d, const std::string& name) {
+  const auto it = std::find(d.channels.begin(), d.channels.end(), name);
+  if (it == d.channels.end()) return;
+  const size_t c = static_cast<size_t>(it - d.channels.begin());
+  d.values.erase(d.values.begin() + static_cast<std::ptrdiff_t>(c * d.grid.size()),
+                 d.values.begin() + static_cast<std::ptrdiff_t>((c + 1) * d.grid.size()));
+  d.channels.erase(it);
+}
+
 }  // namespace
 
 Table Table::load(const std::filesystem::path& path) {
@@ -77,6 +87,25 @@ void Table::index_channels() {
     error_present_[e] = data_.has(channel::error[e]);
     error_planes_[e] = error_present_[e] ? plane_offset(data_, channel::error[e]) : 0;
   }
+  const std::vector<std::string> rate = channel::drag_rate();
+  drag_rate_present_ = true;
+  for (size_t c = 0; c < rate.size(); ++c) {
+    drag_rate_present_ = drag_rate_present_ && data_.has(rate[c]);
+    drag_rate_planes_[c] = data_.has(rate[c]) ? plane_offset(data_, rate[c]) : 0;
+  }
+}
+
+DragRate Table::drag_rate(const Eigen::Vector3d& dir) const {
+  if (!drag_rate_present_) throw InputError("table has no drag_rate.* channels (build it with --rate-derivatives)");
+  double v[18];
+  sample(dir, drag_rate_planes_, 18, v);
+  DragRate r;
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 3; ++k) {
+      r.force(i, k) = v[3 * i + k];
+      r.torque(i, k) = v[9 + 3 * i + k];
+    }
+  return r;
 }
 
 double Table::channel(const std::string& name, const Eigen::Vector3d& dir) const {
@@ -111,6 +140,10 @@ void Table::drag_batch(const double* dirs, size_t n, double* force, double* torq
 Table Table::about(const Eigen::Vector3d& centre_of_mass) const {
   if (!centre_of_mass.allFinite()) throw InputError("centre of mass must be finite");
   TableData d = data_;
+  // Rate derivatives about another point need the moments of the lit area about it, which the table does not
+  // hold: u = dir + Omega x (x - c) and the arm x - c both change, so they cannot be moved (docs/runtime.md).
+  if (centre_of_mass != d.reference_point)
+    for (const auto& name : channel::drag_rate()) drop_channel(d, name);
   const Eigen::Vector3d arm = d.reference_point - centre_of_mass;
   shift_torque(d, "srp.force", "srp.torque", arm);
   shift_torque(d, "drag.force", "drag.torque", arm);
@@ -175,6 +208,9 @@ Table Table::recombined(const std::map<std::string, MaterialCoefficients>& coeff
                    d.values.begin() + static_cast<std::ptrdiff_t>((c + 1) * d.grid.size()));
     d.channels.erase(it);
   }
+  // The rate derivatives belong to the original drag coefficients and have no per-material basis.
+  if (drag_too)
+    for (const auto& name : channel::drag_rate()) drop_channel(d, name);
   const size_t n = d.grid.size();
   for (int q = 0; q < 2; ++q)
     for (int a = 0; a < 3; ++a) {

@@ -51,6 +51,11 @@ class Table {
   bool has_errors() const;
   // Estimated absolute errors, in channel::error order; NaN for absent channels.
   Eigen::Vector4d errors(const Eigen::Vector3d& dir) const;
+  // True if all 18 channel::drag_rate() channels are stored (build --rate-derivatives).
+  bool has_drag_rate() const { return drag_rate_present_; }
+  // The aerodynamic rate derivatives at dir (docs/runtime.md), interpolated like every channel: d(F/q)/dOmega
+  // (m^3) and d(T/q)/dOmega (m^4) about reference_point(), Omega = omega / V. InputError without has_drag_rate().
+  DragRate drag_rate(const Eigen::Vector3d& dir) const;
 
   // n directions (n,3) row-major in; force and torque (n,3) row-major out. Same results as the single queries.
   void srp_batch(const double* dirs, size_t n, double* force, double* torque) const;
@@ -61,13 +66,16 @@ class Table {
 
   // The same table with every torque (srp, drag, basis) moved to centre_of_mass:
   // T_c = T_ref + (r_ref - c) x F; error.*_torque grows by |r_ref - c| error.*_force (triangle inequality).
+  // The drag_rate.* channels are dropped when centre_of_mass differs from reference_point(): they are
+  // derivatives for a body turning about the reference point (the flow Omega x (x - p) and the arm change).
   Table about(const Eigen::Vector3d& centre_of_mass) const;
 
   bool has_basis() const;
   std::vector<std::string> basis_materials() const;
   // A table for new material coefficients from the basis channels (docs/runtime.md): every basis material must
   // be given, and only those (InputError otherwise). Drag is recombined only for flat_plate tables (metadata
-  // drag_model absent or "flat_plate") with drag basis channels; otherwise it is kept. error.* channels are dropped.
+  // drag_model absent or "flat_plate") with drag basis channels; otherwise it is kept. error.* channels are dropped,
+  // and the drag_rate.* channels too when the drag is recombined (they hold no per-material terms).
   Table recombined(const std::map<std::string, MaterialCoefficients>& coefficients) const;
 
   void set_interpolation(Interpolation mode) { interpolation_ = mode; }
@@ -88,6 +96,8 @@ class Table {
   TableData data_;
   size_t error_planes_[4] = {};
   bool error_present_[4] = {};
+  size_t drag_rate_planes_[18] = {};  // channel::drag_rate() order
+  bool drag_rate_present_ = false;
   Interpolation interpolation_ = Interpolation::bilinear;
   GridLookup lookup_;                 // grid constants of data_.grid for the hot path
   std::vector<NodeRecord> records_;   // srp, drag, lit_area of each node, interleaved (copies of data_ planes)

@@ -44,6 +44,15 @@ std::vector<std::string> required() {
   return out;
 }
 
+std::vector<std::string> drag_rate() {
+  static const char* const axes[] = {"x", "y", "z"};
+  std::vector<std::string> out;
+  for (const char* q : {"force", "torque"})
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < 3; ++k) out.push_back(std::string("drag_rate.") + q + "." + axes[i] + "." + axes[k]);
+  return out;
+}
+
 }  // namespace channel
 
 void TableData::check(const std::string& source) const {

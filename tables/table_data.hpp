@@ -50,6 +50,9 @@ std::string basis_channel(const std::string& material, const std::string& term, 
                           int axis);
 // The 12 channels (force then torque, x y z) every table must carry: srp.*, drag.*; plus lit_area.
 std::vector<std::string> required();
+// Aerodynamic rate derivatives (build --rate-derivatives; docs/table-format.md): "drag_rate.force.<i>.<k>" =
+// d(F_i/q)/dOmega_k (m^3), then "drag_rate.torque.<i>.<k>" (m^4), i and k in x y z, row-major: 18 names.
+std::vector<std::string> drag_rate();
 }  // namespace channel
 
 // Well-known TableData::metadata keys (all optional; stored as "facetray:meta:<key>" in EXR).

@@ -19,4 +19,12 @@ struct Wrench {
   }
 };
 
+// Aerodynamic rate derivatives per unit q about the reference point p (docs/physics.md, "Aerodynamic rate
+// derivatives"): force(i, k) = d(F_i/q)/dOmega_k (m^3), torque(i, k) = d(T_i/q)/dOmega_k (m^4), at Omega = 0,
+// where Omega = omega / V (1/m) and omega is the body rate. F(omega) ~ F + q force * omega / V.
+struct DragRate {
+  Eigen::Matrix3d force = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d torque = Eigen::Matrix3d::Zero();
+};
+
 }  // namespace facetray

@@ -29,15 +29,8 @@ env::AttitudeInput attitude_input(const env::KeplerOrbit& orbit, const env::SunM
 
 // d(T/q)/dOmega (m^4) at the body-frame flow direction, from the table's drag_rate.torque.<i>.<k> channels.
 Eigen::Matrix3d damping_matrix(const Table& table, const Eigen::Vector3d& wind_body) {
-  static const char* const names[9] = {"drag_rate.torque.x.x", "drag_rate.torque.x.y", "drag_rate.torque.x.z",
-                                       "drag_rate.torque.y.x", "drag_rate.torque.y.y", "drag_rate.torque.y.z",
-                                       "drag_rate.torque.z.x", "drag_rate.torque.z.y", "drag_rate.torque.z.z"};
-  Eigen::Matrix3d m;
-  for (int k = 0; k < 9; ++k) m(k / 3, k % 3) = table.channel(names[k], wind_body);
-  return m;
+  return table.drag_rate(wind_body).torque;
 }
-
-bool has_drag_rate(const Table& table) { return table.has_channel("drag_rate.torque.x.x"); }
 
 // The small-angle rotation vector (rad) that turns the reference frame into the body frame, in body axes.
 Eigen::Vector3d rotation_vector(const Eigen::Quaterniond& q_ref, const Eigen::Quaterniond& q) {
@@ -120,10 +113,10 @@ SimulateResult run_simulation(const SimulationInputs& in, const SimulationSettin
     result.damping_note = "drag is off";
   else if (!s.damping)
     result.damping_note = "--no-damping";
-  else if (!has_drag_rate(base_table))
+  else if (!base_table.has_drag_rate())
     result.damping_note = "the table has no drag_rate channels (build it with --rate-derivatives, about the centre "
                           "of mass)";
-  if (drag_on && s.damping && has_drag_rate(base_table)) model.damping = &base_table;
+  if (drag_on && s.damping && base_table.has_drag_rate()) model.damping = &base_table;
   result.damping_used = model.damping != nullptr;
 
   // Control: every panel state's table, recombined once from the basis.

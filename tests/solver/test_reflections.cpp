@@ -154,9 +154,11 @@ TEST(ReflectCorner, FullCubeCornerRetroreflectsAlongItsAxis) {
     EXPECT_NEAR(r.lit_area, A_cross, 5e-3 * A_cross);
     EXPECT_NEAR(energy_sum(r.energy), 1.0, 1e-12);
     EXPECT_NEAR(r.energy.retained, 0.0, 1e-12);
-    // Three faces per ray: with 2 secondary rays the third face's reflection is the last followed.
+    // Three faces per ray: with 2 secondary rays the third face's reflection is the last followed. A ray that
+    // lands on a seam between two faces may leave after two: 1.65e-6 of the power on an AMD EPYC VM (Embree
+    // 3.13's kernels for its ISA), none on another; the sum above stays exact either way.
     if (bounces == 2) {
-      EXPECT_NEAR(r.energy.in_flight, 1.0, 1e-12);
+      EXPECT_NEAR(r.energy.in_flight, 1.0, 1e-5);
     }
     if (bounces >= 3) {
       EXPECT_NEAR(r.energy.reflected_escaped, 1.0, 1e-12);

@@ -42,9 +42,13 @@ dyn::RcdSettings load_rcd_settings(const std::filesystem::path& path) {
   if (!in) throw InputError(file + ": cannot open the RCD control file");
   std::ostringstream text;
   text << in.rdbuf();
+  return parse_rcd_settings(text.str(), file);
+}
+
+dyn::RcdSettings parse_rcd_settings(std::string_view text, const std::string& file) {
   toml::table root;
   try {
-    root = toml::parse(text.str(), std::string_view(file));
+    root = toml::parse(text, std::string_view(file));
   } catch (const toml::parse_error& e) {
     const auto& b = e.source().begin;
     throw InputError(file + ":" + std::to_string(b.line) + ":" + std::to_string(b.column) +

@@ -11,7 +11,7 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 seconds="${1:-60}"
 shift || true
 targets=("$@")
-[ ${#targets[@]} -eq 0 ] && targets=(obj mesh model spad csv exr environment directions checkpoint shard)
+[ ${#targets[@]} -eq 0 ] && targets=(obj mesh model spad csv exr environment directions checkpoint shard control)
 build="${FACETRAY_FUZZ_BUILD:-$root/build-fuzz}"
 
 packages=(clang-16 libclang-rt-16-dev llvm-16)

@@ -120,21 +120,6 @@ Wrench query(const TableData& t, const size_t* planes, const Eigen::Vector3d& d)
 }
 }  // namespace old_path
 
-void write_synthetic_table(const fs::path& path) {
-  TableData t;
-  t.grid = Grid{1.0, 1.0};
-  for (const std::string& c : channel::required()) {
-    float* p = t.add_channel(c);
-    const size_t h = std::hash<std::string>{}(c) % 7;
-    for (int j = 0; j < t.grid.n_el(); ++j)
-      for (int i = 0; i < t.grid.n_az(); ++i) {
-        const Eigen::Vector3d d = t.grid.direction(i, j);
-        p[t.grid.index(i, j)] = float(std::cos(double(h) + 2.0 * d.x()) * std::sin(1.0 + d.y() - d.z()));
-      }
-  }
-  t.reference_point = Eigen::Vector3d(0.1, -0.2, 0.3);
-  write_exr(t, path);
-}
 
 const Table& table(Interpolation mode) {
   static Table bilinear = Table::load(g_table_path);
@@ -351,7 +336,7 @@ int main(int argc, char** argv) {
     const bench::Options o = bench::parse_options(argc, argv);
     fs::create_directories(o.work);
     g_table_path = o.work / "lookup-1deg.exr";
-    write_synthetic_table(g_table_path);
+    bench::write_synthetic_table(g_table_path, 1.0, Eigen::Vector3d(0.1, -0.2, 0.3));
     // --json FILE becomes Google Benchmark's own JSON output; other flags pass through (--benchmark_filter=...).
     std::vector<std::string> args = {argv[0]};
     for (const std::string& r : o.rest) args.push_back(r);

@@ -25,20 +25,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-void write_synthetic_table(const fs::path& path) {
-  TableData t;
-  t.grid = Grid{1.0, 1.0};
-  for (const std::string& c : channel::required()) {
-    float* p = t.add_channel(c);
-    const size_t h = std::hash<std::string>{}(c) % 7;
-    for (int j = 0; j < t.grid.n_el(); ++j)
-      for (int i = 0; i < t.grid.n_az(); ++i) {
-        const Eigen::Vector3d d = t.grid.direction(i, j);
-        p[t.grid.index(i, j)] = float(1e-2 * std::cos(double(h) + 2.0 * d.x()) * std::sin(1.0 + d.y() - d.z()));
-      }
-  }
-  write_exr(t, path);
-}
 
 struct Case {
   std::string name, atmosphere, sources;
@@ -52,7 +38,7 @@ int main(int argc, char** argv) {
     const Options o = parse_options(argc, argv);
     fs::create_directories(o.work);
     const fs::path table_path = o.work / "simulate-synthetic-1deg.exr";
-    write_synthetic_table(table_path);
+    write_synthetic_table(table_path, 1e-2, Eigen::Vector3d::Zero());
     const Table table = Table::load(table_path);
     const env::Epoch epoch = env::parse_epoch("2026-03-20T00:00:00", "epoch");
     env::KeplerElements el;

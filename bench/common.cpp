@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <ctime>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -16,6 +17,8 @@
 #include <stdexcept>
 
 #include "samples/sample.hpp"
+#include "tables/exr_io.hpp"
+#include "tables/table_data.hpp"
 #include "tables/text_io.hpp"
 
 namespace facetray::bench {
@@ -205,6 +208,22 @@ std::string sci(double v, int precision) {
   std::ostringstream s;
   s << std::scientific << std::setprecision(precision) << v;
   return s.str();
+}
+
+void write_synthetic_table(const fs::path& path, double scale, const Eigen::Vector3d& reference_point) {
+  TableData t;
+  t.grid = Grid{1.0, 1.0};
+  for (const std::string& c : channel::required()) {
+    float* p = t.add_channel(c);
+    const size_t h = std::hash<std::string>{}(c) % 7;
+    for (int j = 0; j < t.grid.n_el(); ++j)
+      for (int i = 0; i < t.grid.n_az(); ++i) {
+        const Eigen::Vector3d d = t.grid.direction(i, j);
+        p[t.grid.index(i, j)] = float(scale * std::cos(double(h) + 2.0 * d.x()) * std::sin(1.0 + d.y() - d.z()));
+      }
+  }
+  t.reference_point = reference_point;
+  write_exr(t, path);
 }
 
 void write_json(const fs::path& path, const nlohmann::json& j) {

@@ -18,6 +18,7 @@
 
 #include "tables/exr_io.hpp"
 #include "tables/table_data.hpp"
+#include "tests/csv_columns.hpp"
 #include "tests/run_cli.hpp"
 
 namespace fs = std::filesystem;
@@ -108,23 +109,7 @@ class OrbitCli : public ::testing::Test {
 };
 fs::path OrbitCli::dir_;
 
-std::vector<std::map<std::string, double>> read_csv(const fs::path& path) {
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> names;
-  std::stringstream hs(line);
-  for (std::string f; std::getline(hs, f, ',');) names.push_back(f);
-  std::vector<std::map<std::string, double>> rows;
-  while (std::getline(in, line)) {
-    std::stringstream ls(line);
-    std::map<std::string, double> row;
-    size_t k = 0;
-    for (std::string f; std::getline(ls, f, ',') && k < names.size(); ++k) row[names[k]] = std::stod(f);
-    rows.push_back(row);
-  }
-  return rows;
-}
+using facetray::test::read_csv_rows;
 
 Eigen::Vector3d vec(const std::map<std::string, double>& row, const std::string& prefix, const std::string& kind,
                     const std::string& unit) {
@@ -142,7 +127,7 @@ TEST_F(OrbitCli, CubeHistoryMatchesClosedForms) {
                        " --attitude nadir --sun 1,0,0 --shadow cylindrical --atmosphere exponential" +
                        " --duration 2orbits --step 20s --json --out '" + out.string() + "'");
   ASSERT_EQ(r.status, 0) << r.err;
-  const auto rows = read_csv(out);
+  const auto rows = read_csv_rows(out);
   const double a = kRe + 420e3, n = std::sqrt(kMu / (a * a * a)), V = std::sqrt(kMu / a);
   const double period = 2.0 * M_PI / n;
   ASSERT_EQ(rows.size(), static_cast<size_t>(std::floor(2.0 * period / 20.0)) + 2);  // grid plus the end point
@@ -266,7 +251,7 @@ TEST_F(OrbitCli, HarrisPriesterDensityFollowsTheBulge) {
                        " --step 60s --json --out '" + out.string() + "'");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("harris-priester"), std::string::npos);
-  const auto rows = read_csv(out);
+  const auto rows = read_csv_rows(out);
   ASSERT_GT(rows.size(), 80u);
   for (const auto& row : rows) {
     const double u = std::atan2(row.at("y_m"), row.at("x_m"));
@@ -285,7 +270,7 @@ TEST_F(OrbitCli, NrlmsiseRunsAndSpaceWeatherGapsAreNamed) {
   // At 400 km and moderate activity NRLMSISE-00 gives a few 1e-12 kg/m^3 (its check case 1 at 400 km is 4.07e-12
   // kg/m^3 by day): every sample lies within a factor of ten of that, and day and night differ.
   double lo = 1.0, hi = 0.0;
-  for (const auto& row : read_csv(out)) {
+  for (const auto& row : read_csv_rows(out)) {
     lo = std::min(lo, row.at("density_kg_m3"));
     hi = std::max(hi, row.at("density_kg_m3"));
   }

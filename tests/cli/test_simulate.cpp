@@ -16,6 +16,7 @@
 
 #include "tables/exr_io.hpp"
 #include "tables/table_data.hpp"
+#include "tests/csv_columns.hpp"
 #include "tests/run_cli.hpp"
 
 namespace fs = std::filesystem;
@@ -98,23 +99,7 @@ facetray::TableData dart_table() {
   return t;
 }
 
-std::vector<std::map<std::string, double>> read_csv(const fs::path& path) {
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> names;
-  std::stringstream hs(line);
-  for (std::string f; std::getline(hs, f, ',');) names.push_back(f);
-  std::vector<std::map<std::string, double>> rows;
-  while (std::getline(in, line)) {
-    std::stringstream ls(line);
-    std::map<std::string, double> row;
-    size_t k = 0;
-    for (std::string f; std::getline(ls, f, ',') && k < names.size(); ++k) row[names[k]] = std::stod(f);
-    rows.push_back(row);
-  }
-  return rows;
-}
+using facetray::test::read_csv_rows;
 
 Eigen::Vector3d vec(const std::map<std::string, double>& row, const std::string& a, const std::string& b,
                     const std::string& c) {
@@ -154,7 +139,7 @@ TEST_F(SimulateCli, TorqueFreeNadirStartKeepsTheOrbitRateAndStaysOnLvlh) {
   const CliRun r = facetray::test::run_facetray(base() + "--orbit alt=500 --torques none --duration 2orbits --step 60s" +
                                                 " --json --out " + quoted(out));
   ASSERT_EQ(r.status, 0) << r.err;
-  const auto rows = read_csv(out);
+  const auto rows = read_csv_rows(out);
   ASSERT_GT(rows.size(), 100u);
   const double a = kRe + 500e3, n = std::sqrt(kMu / (a * a * a));
   // LVLH turns about the orbit normal at n, and its y axis is the negative orbit normal: w = (0, -n, 0).
@@ -174,7 +159,7 @@ TEST_F(SimulateCli, InitialOffsetIsAThreeTwoOneTurnFromTheLaw) {
   const CliRun r = facetray::test::run_facetray(base() + "--orbit alt=500,i=30 --duration 60s --step 10s " +
                                                 "--initial-offset 3,-2,5 --out " + quoted(out));
   ASSERT_EQ(r.status, 0) << r.err;
-  const auto rows = read_csv(out);
+  const auto rows = read_csv_rows(out);
   EXPECT_NEAR(rows[0].at("roll_deg"), 3.0, 1e-9);
   EXPECT_NEAR(rows[0].at("pitch_deg"), -2.0, 1e-9);
   EXPECT_NEAR(rows[0].at("yaw_deg"), 5.0, 1e-9);
@@ -192,7 +177,7 @@ TEST_F(SimulateCli, GravityGradientPitchPeriodMatchesLinearTheory) {
   const CliRun r = facetray::test::run_facetray(base("boom.toml") + "--orbit alt=700 --torques gg --duration 2orbits" +
                                                 " --step 5s --initial-offset 0,1,0 --out " + quoted(out));
   ASSERT_EQ(r.status, 0) << r.err;
-  const auto rows = read_csv(out);
+  const auto rows = read_csv_rows(out);
   std::vector<double> up;  // upward zero crossings of the pitch, interpolated
   for (size_t i = 1; i < rows.size(); ++i) {
     const double p0 = rows[i - 1].at("pitch_deg"), p1 = rows[i].at("pitch_deg");
@@ -223,7 +208,7 @@ TEST_F(SimulateCli, SrpTumbleBalancesMomentumAndEnergy) {
   EXPECT_LT(j["impulse_balance_error"].get<double>(), 1e-6);
   EXPECT_LT(std::abs(j["energy_balance_error"].get<double>()), 1e-6);
   // Independently of the integrator's impulse state: the trapezoid sum of the CSV's body torques turned to ECI.
-  const auto rows = read_csv(out);
+  const auto rows = read_csv_rows(out);
   Eigen::Vector3d impulse = Eigen::Vector3d::Zero();
   auto eci_torque = [](const std::map<std::string, double>& row) {
     const Eigen::Quaterniond q(row.at("q_w"), row.at("q_x"), row.at("q_y"), row.at("q_z"));
@@ -261,7 +246,7 @@ TEST_F(SimulateCli, AnalyticDartOscillatesAndDampsAsTheLinearOscillator) {
                              " --duration 3000s --step 0.5s --out ";
   ASSERT_EQ(facetray::test::run_facetray(common + quoted(dir_ / "dart_free.csv") + " --no-damping").status, 0);
   ASSERT_EQ(facetray::test::run_facetray(common + quoted(dir_ / "dart_damped.csv")).status, 0);
-  const auto free = read_csv(dir_ / "dart_free.csv"), damped = read_csv(dir_ / "dart_damped.csv");
+  const auto free = read_csv_rows(dir_ / "dart_free.csv"), damped = read_csv_rows(dir_ / "dart_damped.csv");
   const double a = kRe + 200e3, v_rel = std::sqrt(kMu / a) - 7.2921e-5 * a;
   const double q = 0.5 * free[0].at("density_kg_m3") * v_rel * v_rel;
   const auto pf = peaks(free), pd = peaks(damped);

@@ -221,7 +221,7 @@ const BadCase kBadCases[] = {
      "wheel_momentum", "wheel_momentum", "expected an array of 3 numbers"},
     {"wheel_string", "residual_dipole = [0.0, 0.0, 0.1]",
      "residual_dipole = [0.0, 0.0, 0.1]\nwheel_momentum = [0.0, \"0\", 15.0]", "wheel_momentum", "wheel_momentum",
-     "expected a number, got string"},
+     "expected a number, got a string"},
     {"wheel_inf", "residual_dipole = [0.0, 0.0, 0.1]", "residual_dipole = [0.0, 0.0, 0.1]\nwheel_momentum = [0.0, 0.0, inf]",
      "wheel_momentum", "wheel_momentum", "expected a finite number"},
     {"wheel_nan", "residual_dipole = [0.0, 0.0, 0.1]", "residual_dipole = [0.0, 0.0, 0.1]\nwheel_momentum = [nan, 0.0, 1.0]",

@@ -29,6 +29,7 @@ namespace {
 struct Case {
   std::string name, atmosphere, sources;
   double step;
+  bool damping = false;  // a table with drag_rate.* channels: the damping term looks up 9 more planes
 };
 
 }  // namespace
@@ -39,7 +40,10 @@ int main(int argc, char** argv) {
     fs::create_directories(o.work);
     const fs::path table_path = o.work / "simulate-synthetic-1deg.exr";
     write_synthetic_table(table_path, 1e-2, Eigen::Vector3d::Zero());
-    const Table table = Table::load(table_path);
+    const Table rigid = Table::load(table_path);
+    const fs::path rate_path = o.work / "simulate-synthetic-1deg-rate.exr";
+    write_synthetic_table(rate_path, 1e-2, Eigen::Vector3d::Zero(), true);
+    const Table with_rate = Table::load(rate_path);
     const env::Epoch epoch = env::parse_epoch("2026-03-20T00:00:00", "epoch");
     env::KeplerElements el;
     el.a = env::kEarthRadius + 500e3;
@@ -54,13 +58,15 @@ int main(int argc, char** argv) {
         {"srp+drag+gg+mag, NRLMSISE-00, 1 s output", "nrlmsise00", "srp,drag,gg,mag", 1.0},
         {"all six sources, exponential, 1 s output", "exponential", "all", 1.0},
         {"srp+drag+gg+mag, exponential, 10 s output", "exponential", "srp,drag,gg,mag", 10.0},
+        {"srp+drag+gg+mag + damping, exponential, 1 s output", "exponential", "srp,drag,gg,mag", 1.0, true},
     };
     nlohmann::json result;
     result["machine"] = machine_info();
-    result["table"] = {{"grid_deg", 1.0}, {"nodes", table.grid().size()}};
+    result["table"] = {{"grid_deg", 1.0}, {"nodes", rigid.grid().size()}};
     TextTable t({"case", "s per orbit (wall)", "CPU s", "steps", "torque evals", "rows", "lookups", "lookup share"});
     for (const Case& c : cases) {
       const auto atmosphere = env::make_atmosphere(c.atmosphere, "atmosphere");
+      const Table& table = c.damping ? with_rate : rigid;
       dyn::SimulationInputs in;
       in.loads.table = &table;
       in.loads.orbit = &orbit;
@@ -96,8 +102,15 @@ int main(int argc, char** argv) {
       for (int k = 0; k < reps; ++k)
         for (const auto& d : dirs) sink += table.srp(d).force.x() + table.drag(d).torque.y();
       const double per_pair = (now_s() - l0) / (reps * double(dirs.size()));
-      const double share = 0.5 * lookups * per_pair / best;  // a pair is two lookups
-      if (sink == 42.0) std::cerr << "";
+      double share = 0.5 * lookups * per_pair / best;  // a pair is two lookups
+      if (c.damping) {  // one drag_rate() per evaluation and row, timed alone the same way
+        const double r0 = now_s();
+        for (int k = 0; k < reps; ++k)
+          for (const auto& d : dirs) sink += table.drag_rate(d).torque(1, 1);
+        const double per_rate = (now_s() - r0) / (reps * double(dirs.size()));
+        share += double(r.evaluations + static_cast<long long>(r.rows.size())) * per_rate / best;
+      }
+      if (sink == 42.0) std::cerr << "";  // keeps the timed loops
       result["cases"][c.name] = {{"wall_s_per_orbit", best},   {"cpu_s_per_orbit", best_cpu},
                                  {"steps", r.steps},           {"torque_evaluations", r.evaluations},
                                  {"rows", r.rows.size()},      {"lookups", lookups},

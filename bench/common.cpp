@@ -210,10 +210,14 @@ std::string sci(double v, int precision) {
   return s.str();
 }
 
-void write_synthetic_table(const fs::path& path, double scale, const Eigen::Vector3d& reference_point) {
+void write_synthetic_table(const fs::path& path, double scale, const Eigen::Vector3d& reference_point,
+                           bool rate_derivatives) {
   TableData t;
   t.grid = Grid{1.0, 1.0};
-  for (const std::string& c : channel::required()) {
+  std::vector<std::string> names = channel::required();
+  if (rate_derivatives)
+    for (const std::string& c : channel::drag_rate()) names.push_back(c);
+  for (const std::string& c : names) {
     float* p = t.add_channel(c);
     const size_t h = std::hash<std::string>{}(c) % 7;
     for (int j = 0; j < t.grid.n_el(); ++j)

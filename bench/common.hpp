@@ -69,8 +69,9 @@ std::string sci(double v, int precision = 2);  // scientific notation
 
 // A 1 deg table (65,341 nodes, the size of a real build) of smooth synthetic values, scale x cos(h + 2 x) sin(1 + y
 // - z) per channel (h from the channel's name), written to EXR: the lookup benchmarks' table, whose query cost does
-// not depend on the values.
-void write_synthetic_table(const std::filesystem::path& path, double scale, const Eigen::Vector3d& reference_point);
+// not depend on the values. rate_derivatives adds the 18 drag_rate.* channels.
+void write_synthetic_table(const std::filesystem::path& path, double scale, const Eigen::Vector3d& reference_point,
+                           bool rate_derivatives = false);
 
 // Writes j to `path` via a temporary file and a rename (no partial files); no-op for an empty path.
 void write_json(const std::filesystem::path& path, const nlohmann::json& j);

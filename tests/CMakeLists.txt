@@ -25,7 +25,7 @@ facetray_test_suite(builder facetray_builder facetray_solver facetray_samples)
 facetray_test_suite(reference facetray_reference facetray_samples facetray_geometry)
 facetray_test_suite(tables facetray_runtime)
 facetray_test_suite(environment facetray_runtime)
-facetray_test_suite(dynamics facetray_dynamics tomlplusplus::tomlplusplus)
+facetray_test_suite(dynamics facetray_dynamics tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 facetray_test_suite(cli facetray_runtime nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/extra.cmake)

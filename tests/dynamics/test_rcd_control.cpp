@@ -6,6 +6,9 @@
 #include <gtest/gtest.h>
 #include <toml++/toml.h>
 
+#include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -13,6 +16,7 @@
 
 #include "dynamics/rcd_control.hpp"
 #include "tables/input_error.hpp"
+#include "tests/csv_columns.hpp"
 #include "tests/run_cli.hpp"
 
 namespace fs = std::filesystem;
@@ -103,6 +107,38 @@ TEST_F(CubeSailRcd, EightSignCasesGiveTheWantedTorqueSigns) {
       }
     }
   EXPECT_EQ(cases, 8);
+}
+
+// The SRP-only sail with fixed reflectivities (every strip in its model state, no control), tumbling off
+// the Sun through a GEO day: the torque integrated over time equals the change of angular momentum (dH/dt = T in
+// ECI) to 1e-6, by the run's own impulse integral and, to 1e-3, by a trapezoid sum of the CSV's torques.
+TEST_F(CubeSailRcd, SrpOnlySailTorqueImpulseEqualsTheMomentumChange) {
+  const fs::path csv = dir_ / "srp.csv";
+  const auto r = test::run_facetray(
+      "simulate " + test::quoted(dir_ / "cs.exr") + " --model " + test::quoted(dir_ / "cs" / "sample-cubesail.toml") +
+      " --orbit alt=35786 --epoch 2026-03-20T00:00:00 --duration 1d --step 10s --torques srp" +
+      " --initial-attitude sun:axis=+x --initial-offset 5,20,10 --initial-rate 1e-4,-2e-4,3e-4 --quiet --json" +
+      " --out " + test::quoted(csv));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  Eigen::Vector3d h0, h1, impulse;
+  for (int a = 0; a < 3; ++a) {
+    h0[a] = j["momentum_initial_Nms"][a];
+    h1[a] = j["momentum_final_Nms"][a];
+    impulse[a] = j["torque_impulse_Nms"][a];
+  }
+  ASSERT_GT(impulse.norm(), 0.1 * h0.norm()) << "SRP must change the momentum measurably";
+  EXPECT_LT(((h1 - h0) - impulse).norm(), 1e-6 * (h1 - h0).norm());
+  const auto rows = test::read_csv_rows(csv);
+  auto eci = [](const std::map<std::string, double>& row) {
+    const Eigen::Quaterniond q(row.at("q_w"), row.at("q_x"), row.at("q_y"), row.at("q_z"));
+    return Eigen::Vector3d(q.toRotationMatrix() * Eigen::Vector3d(row.at("srp_tx_Nm"), row.at("srp_ty_Nm"),
+                                                                 row.at("srp_tz_Nm")));
+  };
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (size_t i = 1; i < rows.size(); ++i)
+    sum += 0.5 * (rows[i].at("t_s") - rows[i - 1].at("t_s")) * (eci(rows[i]) + eci(rows[i - 1]));
+  EXPECT_LT(((h1 - h0) - sum).norm(), 1e-3 * (h1 - h0).norm());
 }
 
 TEST(RcdSwitch, DeadbandLeavesPanelsOffAndSignsPickThem) {

@@ -33,7 +33,13 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // CLI11's own parse codes (100-127: an unknown option, a number that does not convert) are bad input: status 2,
+    // as docs/cli.md promises. --help (0) and a command's RuntimeError (build's 130 / 143) keep theirs.
+    const int code = app.exit(e);
+    return code >= static_cast<int>(CLI::ExitCodes::IncorrectConstruction) &&
+                   code <= static_cast<int>(CLI::ExitCodes::BaseClass)
+               ? 2
+               : code;
   } catch (const facetray::InputError& e) {
     std::cerr << "facetray: error: " << e.what() << "\n";
     return 2;

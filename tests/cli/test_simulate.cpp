@@ -279,6 +279,7 @@ TEST_F(SimulateCli, BadInputExitsWithTheOptionNamed) {
       {base() + orbit + "--initial-rate 1,2", "--initial-rate"},
       {base() + orbit + "--pointing-axis +q", "--pointing-axis"},
       {base() + orbit + "--max-step 0", "--max-step"},
+      {base() + orbit + "--max-step ten", "--max-step"},  // CLI11's conversion error, mapped to status 2
       {base() + orbit + "--initial-attitude spin", "--initial-attitude"},
   };
   for (const auto& [args, fragment] : cases) {

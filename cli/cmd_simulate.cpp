@@ -8,7 +8,9 @@
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
+#include <filesystem>
 #include <numbers>
+#include <regex>
 #include <sstream>
 
 #include "builder/progress.hpp"
@@ -33,6 +35,7 @@ using dyn::source_name;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr long long kMaxRows = 2000000;  // bounds memory (each row is ~0.4 kB)
+constexpr double kMaxRate = 100.0;        // rad/s: |--initial-rate| above it is a unit slip (deg/s, rpm), not a craft
 
 struct SimulateOptions {
   FlightOptions flight;
@@ -50,6 +53,7 @@ std::array<bool, kSourceCount - 1> parse_torques(const std::string& list) {
     if (name == "none" && list == "none") return on;
     if (name == "all") {
       on.fill(true);
+      on[static_cast<int>(Source::drag_damping)] = false;  // not a source to switch: it follows drag and the table
       continue;
     }
     Source s;
@@ -175,10 +179,15 @@ void run_simulate(const SimulateOptions& o) {
   in.body.inertia = *flight.model.inertia;
   if (flight.model.wheel_momentum) in.body.wheel_momentum = *flight.model.wheel_momentum;
   in.duration = flight.duration;
+  in.drag_rate_note = flight.drag_rate_dropped;
   for (const auto& m : flight.model.materials) in.materials[m.name] = {m.specular, m.diffuse, m.drag_cd};
   SimulationSettings s;
   s.initial_attitude = o.initial_attitude;
-  if (!o.initial_rate.empty()) s.initial_rate = parse_vector(o.initial_rate, "--initial-rate");
+  if (!o.initial_rate.empty()) {
+    s.initial_rate = parse_vector(o.initial_rate, "--initial-rate");
+    if (s.initial_rate->norm() > kMaxRate)
+      throw InputError("--initial-rate: |w| must be at most " + std::to_string(int(kMaxRate)) + " rad/s");
+  }
   if (!o.initial_offset.empty()) s.initial_offset = parse_vector(o.initial_offset, "--initial-offset") * kDeg;
   s.enabled = parse_torques(o.torques);
   s.damping = !o.no_damping;
@@ -186,6 +195,9 @@ void run_simulate(const SimulateOptions& o) {
     if (o.control.rfind("rcd:", 0) != 0 || o.control.size() == 4)
       throw InputError("--control: expected rcd:FILE.toml or none, got '" + o.control + "'");
     s.rcd = load_rcd_settings(o.control.substr(4));
+    if (flight.duration / s.rcd->update_interval > double(kMaxRows))
+      throw InputError(s.rcd->source + ": [rcd] update_interval: more than " + std::to_string(kMaxRows) +
+                       " controller updates over --duration; use a longer interval");
   }
   s.reference = o.reference;
   s.pointing_axis = parse_axis_option(o.pointing_axis);
@@ -193,11 +205,24 @@ void run_simulate(const SimulateOptions& o) {
   if (s.step > flight.duration) throw InputError("--step: longer than --duration");
   if (flight.duration / s.step > double(kMaxRows))
     throw InputError("--step: more than " + std::to_string(kMaxRows) + " rows; use a longer step");
-  const double settle = o.settle == "0s" ? 0.0 : parse_duration(o.settle, "--settle", flight.period);
+  // Zero is a valid settle span in any unit (parse_duration wants a positive span).
+  static const std::regex zero(R"(0+(\.0*)?(s|min|h|d|orbits?))");
+  const double settle = std::regex_match(o.settle, zero) ? 0.0 : parse_duration(o.settle, "--settle", flight.period);
   if (settle >= flight.duration) throw InputError("--settle: must be shorter than --duration");
-  if (!std::isfinite(o.max_step) || !(o.max_step > 0.0)) throw InputError("--max-step: must be > 0 s");
-  if (!std::isfinite(o.tolerance) || !(o.tolerance > 0.0) || o.tolerance >= 1e-2)
-    throw InputError("--tolerance: must be in (0, 1e-2)");
+  // Floors that keep t + dt > t and a run's step count bounded.
+  if (!std::isfinite(o.max_step) || !(o.max_step >= 1e-3)) throw InputError("--max-step: must be >= 1e-3 s");
+  if (!std::isfinite(o.tolerance) || !(o.tolerance >= 1e-14) || o.tolerance >= 1e-2)
+    throw InputError("--tolerance: must be in [1e-14, 1e-2)");
+  // Outputs are checked before the run: a typo must not cost a long run, nor leave one file without the other.
+  for (const auto& [path, option] : {std::pair{o.out, "--out"}, std::pair{o.plot, "--plot"}}) {
+    if (path.empty()) continue;
+    const std::filesystem::path folder = std::filesystem::absolute(path).parent_path();
+    if (!std::filesystem::is_directory(folder))
+      throw InputError(std::string(option) + ": the folder " + folder.string() + " does not exist");
+  }
+  if (!o.out.empty() && !o.plot.empty() &&
+      std::filesystem::absolute(o.out).lexically_normal() == std::filesystem::absolute(o.plot).lexically_normal())
+    throw InputError("--plot: the same file as --out");
   s.integrator.max_step = o.max_step;
   s.integrator.abs_tolerance = s.integrator.rel_tolerance = o.tolerance;
   s.integrator.initial_step = std::min(0.1, o.max_step);

@@ -13,6 +13,8 @@ namespace {
 
 using detail::TomlTable;
 
+constexpr double kMinUpdateInterval = 1e-3;  // s: a floor that keeps t + interval > t over any run
+
 Eigen::Vector3d parse_axis(const TomlTable& t, const std::string& key) {
   const std::string s = t.required_string(key);
   static const char* names[] = {"+x", "-x", "+y", "-y", "+z", "-z"};
@@ -61,6 +63,7 @@ dyn::RcdSettings parse_rcd_settings(std::string_view text, const std::string& fi
   const TomlTable rcd(*rcd_raw, file, "[rcd]");
   rcd.reject_unknown({"target", "kp", "kd", "deadband", "update_interval", "panels"});
   dyn::RcdSettings s;
+  s.source = file;
   s.target = rcd.required_string("target");
   const auto kp = rcd.number_in("kp", 0.0, 1e6), kd = rcd.number_in("kd", 0.0, 1e9);
   if (!kp) rcd.fail("kp", "missing required key (N m per rad, >= 0)");
@@ -68,8 +71,8 @@ dyn::RcdSettings parse_rcd_settings(std::string_view text, const std::string& fi
   s.kp = *kp;
   s.kd = *kd;
   s.deadband = rcd.number_in("deadband", 0.0, 1e6).value_or(0.0);
-  const auto interval = rcd.positive("update_interval");
-  if (!interval) rcd.fail("update_interval", "missing required key (s between controller updates, > 0)");
+  const auto interval = rcd.number_in("update_interval", kMinUpdateInterval, 1e9);
+  if (!interval) rcd.fail("update_interval", "missing required key (s between controller updates, >= 1e-3)");
   s.update_interval = *interval;
   const toml::array* panels = rcd.array("panels");
   if (!panels || panels->empty()) rcd.fail("panels", "needs at least one [[rcd.panels]] entry");

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <map>
+#include <sstream>
 #include <vector>
 
 #include "tables/input_error.hpp"
@@ -112,8 +113,16 @@ Flight load_flight(const FlightOptions& o, bool keep_table_point) {
   Flight f;
   f.model = load_model_spec(o.model);
   f.table.emplace(Table::load(o.table));
-  if (!keep_table_point && (f.table->reference_point() - f.model.reference_point).norm() > 1e-12)
+  if (!keep_table_point && (f.table->reference_point() - f.model.reference_point).norm() > 1e-12) {
+    if (f.table->has_drag_rate()) {
+      std::ostringstream why;
+      why << "the table's drag_rate channels are about its reference point (" << f.table->reference_point().transpose()
+          << ") m, not the model's centre of mass (" << f.model.reference_point.transpose()
+          << ") m; rebuild the table from this model";
+      f.drag_rate_dropped = why.str();
+    }
     f.table.emplace(f.table->about(f.model.reference_point));
+  }
   f.epoch = env::parse_epoch(o.epoch, "--epoch");
   f.orbit.emplace(parse_orbit(o.orbit, f.epoch), o.j2, "--orbit");
   f.period = f.orbit->period();

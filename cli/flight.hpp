@@ -42,6 +42,9 @@ struct Flight {
   std::optional<env::SunModel> sun;
   env::ShadowModel shadow = env::ShadowModel::conical;
   double solar_flux = env::kSolarFlux1AU;
+  // Set when the table had drag_rate.* channels about its own reference point and lost them on the move to the
+  // model's centre of mass (Table::about): says so, with both points.
+  std::string drag_rate_dropped;
 
   // The loads' inputs (no attitude provider; the caller sets one or evaluates at its own attitude).
   env::DisturbanceSetup setup() const;

@@ -28,22 +28,22 @@ RcdTables::RcdTables(const Table& basis_table, const RcdSettings& settings,
                      const std::map<std::string, MaterialCoefficients>& fixed) {
   const size_t n = settings.panels.size();
   if (n > static_cast<size_t>(kMaxRcdPanels))
-    throw InputError("rcd: " + std::to_string(n) + " panels; at most " + std::to_string(kMaxRcdPanels) +
+    throw InputError(settings.source + ": " + std::to_string(n) + " panels; at most " + std::to_string(kMaxRcdPanels) +
                      " (each state is a recombined table)");
   if (!basis_table.has_basis())
-    throw InputError("rcd: the table has no basis channels; build it with `facetray build --basis`");
+    throw InputError(settings.source + ": RCD control needs a table with basis channels; build it with `facetray build --basis`");
   const std::vector<std::string> basis = basis_table.basis_materials();
   for (const auto& p : settings.panels) {
     bool found = false;
     for (const auto& m : basis) found = found || m == p.material;
-    if (!found) throw InputError("rcd: panel material '" + p.material + "' is not a basis material of the table");
+    if (!found) throw InputError(settings.source + ": panel material '" + p.material + "' is not a basis material of the table");
   }
   tables_.reserve(size_t{1} << n);
   for (unsigned state = 0; state < (1u << n); ++state) {
     std::map<std::string, MaterialCoefficients> c;
     for (const auto& m : basis) {
       const auto it = fixed.find(m);
-      if (it == fixed.end()) throw InputError("rcd: no model coefficients for the table's basis material '" + m + "'");
+      if (it == fixed.end()) throw InputError(settings.source + ": no model coefficients for the table's basis material '" + m + "'");
       c[m] = it->second;
     }
     for (size_t i = 0; i < n; ++i) {

@@ -25,6 +25,7 @@ struct RcdSettings {
   double deadband = 0.0;               // N m
   double update_interval = 10.0;       // s
   std::vector<RcdPanel> panels;        // at most kMaxRcdPanels
+  std::string source = "rcd";          // names the settings in messages: the control file's path
 };
 inline constexpr int kMaxRcdPanels = 6;
 

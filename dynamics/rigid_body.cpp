@@ -178,7 +178,9 @@ void AttitudePropagator::advance(AttitudeState& state, double t_end, const std::
     } else {
       next_step_ = dt;  // the controller's proposal for the next step (not the t_end-clipped one)
     }
-    if (dt_used <= 0.0) throw std::runtime_error("AttitudePropagator::advance: the step size underflowed");
+    if (dt_used <= 0.0 || !(t_new > t))  // t + dt == t: the loop would never end
+      throw std::runtime_error("AttitudePropagator::advance: the step size underflowed at t = " + std::to_string(t) +
+                               " s");
     ++steps_;
     const State dxdt_end = dxdt_new;  // the derivative at the step's own (not yet renormalised) end state
     renormalise(x_new, &dxdt_new);

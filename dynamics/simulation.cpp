@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "environment/constants.hpp"
 #include "environment/disturbances.hpp"
 #include "tables/input_error.hpp"
 
@@ -54,9 +55,12 @@ struct TorqueModel {
     for (int k = 0; k < kSourceCount - 1; ++k) {
       if (static_cast<Source>(k) == Source::drag_damping) {
         t[k] = Eigen::Vector3d::Zero();
-        // Omega = w / V: the body rate seen by the flow (docs/simulate.md, "Aerodynamic damping").
-        if (damping && d.speed_rel > 0.0)
-          t[k] = d.dynamic_pressure * damping_matrix(*damping, d.wind_body) * (st.omega / d.speed_rel);
+        // Omega = (w - w_E) / V: the body's rate relative to the air, which turns with the Earth (docs/simulate.md,
+        // "Aerodynamic damping").
+        if (damping && d.speed_rel > 0.0) {
+          const Eigen::Vector3d w_air = st.q_bn.conjugate() * Eigen::Vector3d(0.0, 0.0, env::kEarthRotationRate);
+          t[k] = d.dynamic_pressure * damping_matrix(*damping, d.wind_body) * ((st.omega - w_air) / d.speed_rel);
+        }
       } else {
         t[k] = d.load(kTableSource[k]).torque;
       }
@@ -79,17 +83,30 @@ const char* source_name(Source s) {
 Eigen::Vector3d attitude_rate(const env::AttitudeProvider& law, const env::KeplerOrbit& orbit,
                               const env::SunModel& sun, double t) {
   const double h = 1.0;
+  // A history file has an end: near either one the stencil turns one-sided, inside the file's span.
+  double lo = -INFINITY, hi = INFINITY;
+  if (const auto* file = dynamic_cast<const env::CsvAttitude*>(&law)) lo = file->start(), hi = file->end();
   const Eigen::Quaterniond q0 = law.attitude(attitude_input(orbit, sun, t));
   auto at = [&](double dt) {
     Eigen::Quaterniond q = law.attitude(attitude_input(orbit, sun, t + dt));
     if (q.dot(q0) < 0.0) q.coeffs() = -q.coeffs();
     return Eigen::Vector4d(q.coeffs());
   };
-  // [0, w] = 2 q* q' with q' by the fourth-order central difference (error ~ (w h)^4 / 30 relative).
-  Eigen::Quaterniond qd;
-  qd.coeffs() = (8.0 * (at(h) - at(-h)) - (at(2.0 * h) - at(-2.0 * h))) / (12.0 * h);
-  const Eigen::Quaterniond w = q0.conjugate() * qd;
-  return 2.0 * w.vec();
+  // q' by a fourth-order difference (error ~ (w h)^4 / 30 relative): central, or forward / backward at a file's end.
+  Eigen::Vector4d qd;
+  if (t - 2.0 * h >= lo && t + 2.0 * h <= hi)
+    qd = (8.0 * (at(h) - at(-h)) - (at(2.0 * h) - at(-2.0 * h))) / (12.0 * h);
+  else if (t + 4.0 * h <= hi)
+    qd = (-25.0 * at(0.0) + 48.0 * at(h) - 36.0 * at(2.0 * h) + 16.0 * at(3.0 * h) - 3.0 * at(4.0 * h)) / (12.0 * h);
+  else if (t - 4.0 * h >= lo)
+    qd = (25.0 * at(0.0) - 48.0 * at(-h) + 36.0 * at(-2.0 * h) - 16.0 * at(-3.0 * h) + 3.0 * at(-4.0 * h)) / (12.0 * h);
+  else
+    throw InputError(law.describe() + ": spans under 4 s around t = " + std::to_string(t) +
+                     " s; give the rate (--initial-rate)");
+  // [0, w] = 2 q* q' (q' = 1/2 q (x) [0, w], docs/simulate.md).
+  Eigen::Quaterniond qdot;
+  qdot.coeffs() = qd;
+  return 2.0 * (q0.conjugate() * qdot).vec();
 }
 
 SimulateResult run_simulation(const SimulationInputs& in, const SimulationSettings& s,
@@ -114,8 +131,10 @@ SimulateResult run_simulation(const SimulationInputs& in, const SimulationSettin
   else if (!s.damping)
     result.damping_note = "--no-damping";
   else if (!base_table.has_drag_rate())
-    result.damping_note = "the table has no drag_rate channels (build it with --rate-derivatives, about the centre "
-                          "of mass)";
+    result.damping_note = !in.drag_rate_note.empty()
+                              ? in.drag_rate_note
+                              : "the table has no drag_rate channels (build it with --rate-derivatives, about the "
+                                "centre of mass)";
   if (drag_on && s.damping && base_table.has_drag_rate()) model.damping = &base_table;
   result.damping_used = model.damping != nullptr;
 
@@ -124,7 +143,7 @@ SimulateResult run_simulation(const SimulationInputs& in, const SimulationSettin
   std::unique_ptr<env::AttitudeProvider> target;
   if (s.rcd) {
     rcd_tables.emplace(base_table, *s.rcd, in.materials);
-    target = env::make_attitude(s.rcd->target, "[rcd] target");
+    target = env::make_attitude(s.rcd->target, s.rcd->source + ": [rcd] target");
   }
 
   const auto law = env::make_attitude(s.initial_attitude, "--initial-attitude");
@@ -202,6 +221,8 @@ SimulateResult run_simulation(const SimulationInputs& in, const SimulationSettin
   while (t0 < duration) {
     double t1 = t0 + segment;
     if (t1 >= duration * (1.0 - 1e-12)) t1 = duration;
+    if (!(t1 > t0)) throw std::runtime_error("run_simulation: the segment length underflowed at t = " +
+                                             std::to_string(t0) + " s");
     std::vector<double> seg;
     while (next < out_times.size() && out_times[next] <= t1) seg.push_back(out_times[next++]);
     propagator.advance(state, t1, seg, record);

@@ -69,6 +69,7 @@ struct SimulationInputs {
   RigidBody body;
   double duration = 0.0;                                  // s
   std::map<std::string, MaterialCoefficients> materials;  // the model's, by name
+  std::string drag_rate_note;  // why the table lacks drag_rate channels when the caller knows (it moved the table)
 };
 
 // Progress: (simulated t, total duration), called between integration segments.
@@ -79,7 +80,8 @@ using SimulateProgress = std::function<void(double, double)>;
 SimulateResult run_simulation(const SimulationInputs& in, const SimulationSettings& s,
                               const SimulateProgress& progress = {});
 
-// The rate of an attitude law at t (body axes, rad/s), from its quaternion at t, t +- 1 s and t +- 2 s (fourth-order central difference).
+// The rate of an attitude law at t (body axes, rad/s), from its quaternion at t, t +- 1 s and t +- 2 s (fourth-order
+// central difference), one-sided near the ends of a history file; InputError for a file shorter than 4 s there.
 Eigen::Vector3d attitude_rate(const env::AttitudeProvider& law, const env::KeplerOrbit& orbit,
                               const env::SunModel& sun, double t);
 

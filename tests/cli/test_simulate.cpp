@@ -267,6 +267,10 @@ TEST_F(SimulateCli, BadInputExitsWithTheOptionNamed) {
   std::ofstream(dir_ / "good.toml") << "[rcd]\ntarget = \"sun\"\nkp = 1\nkd = 1\nupdate_interval = 10\n"
                                        "[[rcd.panels]]\nmaterial = \"skin\"\naxis = \"+z\"\n"
                                        "on = { specular = 0.5, diffuse = 0.1 }\noff = { specular = 0.0, diffuse = 0.3 }\n";
+  std::ofstream(dir_ / "tiny_interval.toml") << "[rcd]\ntarget = \"sun\"\nkp = 1\nkd = 1\nupdate_interval = 1e-300\n"
+                                               "[[rcd.panels]]\nmaterial = \"skin\"\naxis = \"+z\"\n"
+                                               "on = { specular = 0.5, diffuse = 0.1 }\noff = { specular = 0.0, diffuse = 0.3 }\n";
+  fs::remove(dir_ / "p.csv");
   const std::string orbit = "--orbit alt=500 --duration 60s ";
   const std::vector<std::pair<std::string, std::string>> cases = {
       {base() + orbit + "--torques srp,wind", "--torques"},
@@ -280,6 +284,13 @@ TEST_F(SimulateCli, BadInputExitsWithTheOptionNamed) {
       {base() + orbit + "--pointing-axis +q", "--pointing-axis"},
       {base() + orbit + "--max-step 0", "--max-step"},
       {base() + orbit + "--max-step ten", "--max-step"},  // CLI11's conversion error, mapped to status 2
+      {base() + orbit + "--max-step 1e-300", "--max-step"},  // t + dt == t would never end
+      {base() + orbit + "--tolerance 1e-300", "--tolerance"},
+      {base() + orbit + "--initial-rate 1e300,0,0", "--initial-rate"},
+      {base() + orbit + "--control rcd:" + quoted(dir_ / "tiny_interval.toml"), "tiny_interval.toml:5"},
+      {base() + orbit + "--out " + quoted(dir_ / "no_such_folder" / "o.csv"), "--out"},
+      {base() + orbit + "--out " + quoted(dir_ / "p.csv") + " --plot " + quoted(dir_ / "no_such_folder" / "p.png"),
+       "--plot"},
       {base() + orbit + "--initial-attitude spin", "--initial-attitude"},
   };
   for (const auto& [args, fragment] : cases) {
@@ -287,6 +298,32 @@ TEST_F(SimulateCli, BadInputExitsWithTheOptionNamed) {
     EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
     EXPECT_NE(r.err.find(fragment), std::string::npos) << args << "\n" << r.err;
   }
+  EXPECT_FALSE(fs::exists(dir_ / "p.csv")) << "a refused plot must not leave the CSV behind";
+}
+
+// An attitude history file as the initial law: its rate comes from a one-sided difference at the file's start.
+// The file turns about body z at w = 2e-3 rad/s (q = [cos(w t/2), 0, 0, sin(w t/2)], rows every 10 s; the slerp
+// between rows is exact for a fixed axis), so the default initial rate is (0, 0, w). --torques all lists each source
+// once, and drag_damping only when it is used.
+TEST_F(SimulateCli, HistoryFileInitialAttitudeGivesItsOwnRate) {
+  const double w = 2e-3;
+  {
+    std::ofstream f(dir_ / "turn.csv");
+    f.precision(17);
+    f << "time_s,q0,q1,q2,q3\n";
+    for (int k = 0; k <= 60; ++k)
+      f << 10.0 * k << "," << std::cos(0.5 * w * 10.0 * k) << ",0,0," << std::sin(0.5 * w * 10.0 * k) << "\n";
+  }
+  const fs::path out = dir_ / "turn_out.csv";
+  const CliRun r = facetray::test::run_facetray(base() + "--orbit alt=500 --duration 60s --step 10s --torques all" +
+                                                " --initial-attitude file:" + quoted(dir_ / "turn.csv") +
+                                                " --json --out " + quoted(out));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto rows = read_csv_rows(out);
+  EXPECT_LT((vec(rows[0], "w_x_rad_s", "w_y_rad_s", "w_z_rad_s") - Eigen::Vector3d(0, 0, w)).norm(), 1e-9 * w);
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["torques"], "srp,albedo,ir,drag,gravity_gradient,magnetic");
+  EXPECT_EQ(j["damping"], false);
 }
 
 }  // namespace

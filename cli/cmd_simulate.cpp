@@ -21,6 +21,7 @@
 #include "cli/json_out.hpp"
 #include "cli/simulate_plot.hpp"
 #include "dynamics/simulation.hpp"
+#include "environment/attitude.hpp"
 #include "tables/input_error.hpp"
 #include "tables/text_io.hpp"
 
@@ -73,10 +74,7 @@ std::array<bool, kSourceCount - 1> parse_torques(const std::string& list) {
 
 std::optional<Eigen::Vector3d> parse_axis_option(const std::string& text) {
   if (text == "all") return std::nullopt;
-  static const char* names[] = {"+x", "-x", "+y", "-y", "+z", "-z"};
-  for (int i = 0; i < 6; ++i)
-    if (text == names[i]) return (i % 2 ? -1.0 : 1.0) * Eigen::Vector3d::Unit(i / 2);
-  throw InputError("--pointing-axis: expected all, +x, -x, +y, -y, +z or -z, got '" + text + "'");
+  return env::parse_body_axis(text, "--pointing-axis (or all)");
 }
 
 struct Stats {

@@ -5,6 +5,7 @@
 #include <set>
 #include <sstream>
 
+#include "environment/attitude.hpp"
 #include "geometry/model_toml.hpp"
 #include "tables/input_error.hpp"
 
@@ -17,10 +18,11 @@ constexpr double kMinUpdateInterval = 1e-3;  // s: a floor that keeps t + interv
 
 Eigen::Vector3d parse_axis(const TomlTable& t, const std::string& key) {
   const std::string s = t.required_string(key);
-  static const char* names[] = {"+x", "-x", "+y", "-y", "+z", "-z"};
-  for (int i = 0; i < 6; ++i)
-    if (s == names[i]) return (i % 2 ? -1.0 : 1.0) * Eigen::Vector3d::Unit(i / 2);
-  t.fail(key, "expected one of +x, -x, +y, -y, +z, -z, got '" + s + "'");
+  try {
+    return env::parse_body_axis(s, key);
+  } catch (const InputError&) {
+    t.fail(key, "expected one of +x, -x, +y, -y, +z, -z, got '" + s + "'");
+  }
 }
 
 // { specular = S, diffuse = D }: both in [0, 1], S + D <= 1 (the rest is absorbed).

@@ -28,11 +28,6 @@ env::AttitudeInput attitude_input(const env::KeplerOrbit& orbit, const env::SunM
   return in;
 }
 
-// d(T/q)/dOmega (m^4) at the body-frame flow direction, from the table's drag_rate.torque.<i>.<k> channels.
-Eigen::Matrix3d damping_matrix(const Table& table, const Eigen::Vector3d& wind_body) {
-  return table.drag_rate(wind_body).torque;
-}
-
 // The small-angle rotation vector (rad) that turns the reference frame into the body frame, in body axes.
 Eigen::Vector3d rotation_vector(const Eigen::Quaterniond& q_ref, const Eigen::Quaterniond& q) {
   Eigen::Quaterniond e = q_ref.conjugate() * q;  // R(e) = R(q_ref)^T R(q): body to reference axes
@@ -59,7 +54,7 @@ struct TorqueModel {
         // "Aerodynamic damping").
         if (damping && d.speed_rel > 0.0) {
           const Eigen::Vector3d w_air = st.q_bn.conjugate() * Eigen::Vector3d(0.0, 0.0, env::kEarthRotationRate);
-          t[k] = d.dynamic_pressure * damping_matrix(*damping, d.wind_body) * ((st.omega - w_air) / d.speed_rel);
+          t[k] = d.dynamic_pressure * damping->drag_rate(d.wind_body).torque * ((st.omega - w_air) / d.speed_rel);
         }
       } else {
         t[k] = d.load(kTableSource[k]).torque;
@@ -84,8 +79,7 @@ Eigen::Vector3d attitude_rate(const env::AttitudeProvider& law, const env::Keple
                               const env::SunModel& sun, double t) {
   const double h = 1.0;
   // A history file has an end: near either one the stencil turns one-sided, inside the file's span.
-  double lo = -INFINITY, hi = INFINITY;
-  if (const auto* file = dynamic_cast<const env::CsvAttitude*>(&law)) lo = file->start(), hi = file->end();
+  const auto [lo, hi] = law.span();
   const Eigen::Quaterniond q0 = law.attitude(attitude_input(orbit, sun, t));
   auto at = [&](double dt) {
     Eigen::Quaterniond q = law.attitude(attitude_input(orbit, sun, t + dt));

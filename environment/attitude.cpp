@@ -39,20 +39,6 @@ void check_axes(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const std::s
                      " must not be parallel");
 }
 
-// The body axis named by "+x" .. "-z" (a bare "x" means "+x").
-Eigen::Vector3d parse_axis(const std::string& text, const std::string& where) {
-  std::string s = text;
-  double sign = 1.0;
-  if (!s.empty() && (s[0] == '+' || s[0] == '-')) {
-    sign = s[0] == '-' ? -1.0 : 1.0;
-    s = s.substr(1);
-  }
-  if (s == "x" || s == "X") return sign * Eigen::Vector3d::UnitX();
-  if (s == "y" || s == "Y") return sign * Eigen::Vector3d::UnitY();
-  if (s == "z" || s == "Z") return sign * Eigen::Vector3d::UnitZ();
-  throw InputError(where + ": body axis '" + text + "' (expected one of +x -x +y -y +z -z)");
-}
-
 double parse_double(const std::string& text, const std::string& where, const std::string& key) {
   char* end = nullptr;
   const double x = std::strtod(text.c_str(), &end);
@@ -81,6 +67,19 @@ std::vector<std::pair<std::string, std::string>> parse_options(const std::string
 Eigen::Quaterniond from_dcm(const Eigen::Matrix3d& a_bn) { return quaternion_from_dcm(a_bn); }
 
 }  // namespace
+
+Eigen::Vector3d parse_body_axis(const std::string& text, const std::string& where) {
+  std::string s = text;
+  double sign = 1.0;
+  if (!s.empty() && (s[0] == '+' || s[0] == '-')) {
+    sign = s[0] == '-' ? -1.0 : 1.0;
+    s = s.substr(1);
+  }
+  if (s == "x" || s == "X") return sign * Eigen::Vector3d::UnitX();
+  if (s == "y" || s == "Y") return sign * Eigen::Vector3d::UnitY();
+  if (s == "z" || s == "Z") return sign * Eigen::Vector3d::UnitZ();
+  throw InputError(where + ": body axis '" + text + "' (expected one of +x -x +y -y +z -z)");
+}
 
 bool two_axis_dcm(const Eigen::Vector3d& p_b, const Eigen::Vector3d& s_b, const Eigen::Vector3d& p_n,
                   const Eigen::Vector3d& s_n, Eigen::Matrix3d& out) {
@@ -239,9 +238,9 @@ std::unique_ptr<AttitudeProvider> make_attitude(const std::string& spec, const s
     Eigen::Vector3d secondary = kind == "sun" ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
     for (const auto& [k, v] : options) {
       if (k == "axis")
-        axis = parse_axis(v, where);
+        axis = parse_body_axis(v, where);
       else if (k == "secondary")
-        secondary = parse_axis(v, where);
+        secondary = parse_body_axis(v, where);
       else
         unknown(k, "axis, secondary");
     }

@@ -3,9 +3,11 @@
 // state (docs/environment.md, "Attitude").
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cmath>
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace facetray::env {
@@ -24,6 +26,8 @@ class AttitudeProvider {
   // q_BN, unit, scalar first (Eigen::Quaterniond(w, x, y, z)).
   virtual Eigen::Quaterniond attitude(const AttitudeInput& in) const = 0;
   virtual std::string describe() const = 0;
+  // The times (s since the epoch) the law is defined over: all of them, but for a history file.
+  virtual std::pair<double, double> span() const { return {-INFINITY, INFINITY}; }
 };
 
 // A_BN that maps the ECI target p_n exactly onto body axis p_b and puts s_n in the body (p_b, s_b) half-plane
@@ -88,14 +92,16 @@ class CsvAttitude final : public AttitudeProvider {
   explicit CsvAttitude(const std::filesystem::path& path, double norm_tolerance = 1e-3);
   Eigen::Quaterniond attitude(const AttitudeInput& in) const override;
   std::string describe() const override;
-  double start() const { return times_.front(); }
-  double end() const { return times_.back(); }
+  std::pair<double, double> span() const override { return {times_.front(), times_.back()}; }
 
  private:
   std::string file_;
   std::vector<double> times_;
   std::vector<Eigen::Quaterniond> q_;
 };
+
+// The body axis named by "+x" .. "-z" (a bare "x" means "+x"); InputError prefixed by `where` otherwise.
+Eigen::Vector3d parse_body_axis(const std::string& text, const std::string& where);
 
 // Parses an attitude spec: nadir[:yaw=DEG] | inertial:q=W,X,Y,Z | sun[:axis=AX][,secondary=AX] |
 // velocity[:axis=AX][,secondary=AX] | file:PATH, with AX one of +x -x +y -y +z -z. InputError prefixed by `where`.

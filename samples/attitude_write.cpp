@@ -3,6 +3,7 @@
 
 #include "geometry/error.hpp"
 #include "samples/attitude_samples.hpp"
+#include "samples/model_text.hpp"
 
 namespace facetray {
 
@@ -10,18 +11,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Fixed-decimal text without trailing zeros, never "-0.0": the files must be deterministic.
-std::string num(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  std::string s(buf);
-  if (s.find('.') != std::string::npos) {
-    while (s.back() == '0') s.pop_back();
-    if (s.back() == '.') s.push_back('0');
-  }
-  if (s == "-0.0") s = "0.0";
-  return s;
-}
+using sample_text::num;
+using sample_text::vec;
 
 // Three significant digits in exponent form ("1.28e-04"), as TOML 1.0 reads it.
 std::string sci(double v) {
@@ -35,10 +26,6 @@ std::string keyed(const std::string& key_value, const std::string& comment) {
   std::string s = key_value;
   if (s.size() < 26) s.append(26 - s.size(), ' ');
   return s + "# " + comment + "\n";
-}
-
-std::string vec(const Eigen::Vector3d& v, int decimals) {
-  return "[" + num(v.x(), decimals) + ", " + num(v.y(), decimals) + ", " + num(v.z(), decimals) + "]";
 }
 
 // Sentman free-molecular flow at about 400 km, moderate solar activity: V = 7.67 km/s, exospheric temperature
@@ -65,31 +52,12 @@ std::string attitude_model_toml(const AttitudeSample& s) {
   t += "description = \"" + s.description + "\"\n";
   t += "units = \"m\"\n";
   t += "reference_point = " + vec(s.mass.centre_of_mass, 6) + "   # the centre of mass of the mass budget\n\n";
-  for (const SampleMaterial& m : s.materials) {
-    t += "[materials." + m.name + "]   # " + m.what + "\n";
-    t += "specular = " + num(m.specular, 2) + "\n";
-    t += "diffuse = " + num(m.diffuse, 2) + "\n";
-    t += "drag_cd = " + num(m.drag_cd, 2) + "\n";
-    t += "accommodation = " + num(m.accommodation, 2) + "\n";
-    t += "wall_temperature = " + num(m.wall_temperature, 1) + "\n\n";
-  }
-  for (const SamplePart& p : s.parts) {
-    t += "[[components]]   # " + std::to_string(p.mesh.size()) + " triangles\n";
-    t += "name = \"" + p.name + "\"\n";
-    t += "mesh = \"" + p.name + ".obj\"\n";
-    t += "material = \"" + p.material + "\"\n";
-    if (!p.back_material.empty()) t += "back_material = \"" + p.back_material + "\"\n";
-    if (!p.material_map.empty()) {
-      t += "materials = {";
-      bool first = true;
-      for (const auto& [k, v] : p.material_map) {
-        t += std::string(first ? " " : ", ") + "\"" + k + "\" = \"" + v + "\"";
-        first = false;
-      }
-      t += " }\n";
-    }
-    t += "translate = " + vec(p.translate, 6) + "\n\n";
-  }
+  for (const SampleMaterial& m : s.materials)
+    t += sample_text::material_block(
+        {m.name, m.what, m.specular, m.diffuse, m.drag_cd, m.accommodation, m.wall_temperature});
+  for (const SamplePart& p : s.parts)
+    t += sample_text::component_block({p.name, std::to_string(p.mesh.size()), p.material, p.back_material,
+                                       p.material_map, vec(p.translate, 6)});
   t += kDrag;
   t += "[rays]\ntolerance = 3e-3   # relative force error: the solver picks the pixel (docs/solver.md)\n";
   t += "pixel = " + num(s.pixel, 4) + "   # metres: where that search starts, sized for the smallest part\n\n";

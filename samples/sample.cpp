@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "geometry/error.hpp"
+#include "samples/model_text.hpp"
 #include "samples/sample.hpp"
 
 namespace facetray {
@@ -126,22 +127,8 @@ int64_t part_triangles(const std::string& name, const SampleResolution& r) {
   throw std::out_of_range("unknown sample part '" + name + "'");
 }
 
-// Fixed-decimal text without trailing zeros ("0.85", "2.0"), and never "-0.0": the file must be deterministic.
-std::string num(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  std::string s(buf);
-  if (s.find('.') != std::string::npos) {
-    while (s.back() == '0') s.pop_back();
-    if (s.back() == '.') s.push_back('0');
-  }
-  if (s == "-0.0") s = "0.0";
-  return s;
-}
-
-std::string vec(const Vector3d& v, int decimals) {
-  return "[" + num(v.x(), decimals) + ", " + num(v.y(), decimals) + ", " + num(v.z(), decimals) + "]";
-}
+using sample_text::num;
+using sample_text::vec;
 
 std::string with_commas(int64_t n) {
   std::string s = std::to_string(n), out;
@@ -315,31 +302,10 @@ std::string sample_model_toml(const SampleResolution& r) {
       {"osr", 0.80, 0.12, 2.2, 1.0, 290.0, "optical solar reflectors on the +Z radiator, alpha_s = 0.08"},
       {"aluminium", 0.65, 0.20, 2.2, 1.0, 300.0, "polished aluminium (mast, magnetometer housing), alpha_s = 0.15"},
   };
-  for (const Mat& m : mats) {
-    t += "[materials." + std::string(m.name) + "]   # " + m.what + "\n";
-    t += "specular = " + num(m.rs, 2) + "\n";
-    t += "diffuse = " + num(m.rd, 2) + "\n";
-    t += "drag_cd = " + num(m.cd, 2) + "\n";
-    t += "accommodation = " + num(m.acc, 2) + "\n";
-    t += "wall_temperature = " + num(m.tw, 1) + "\n\n";
-  }
-  for (const Placement& p : placements()) {
-    t += "[[components]]   # " + with_commas(part_triangles(p.name, r)) + " triangles\n";
-    t += "name = \"" + p.name + "\"\n";
-    t += "mesh = \"" + p.name + ".obj\"\n";
-    t += "material = \"" + p.material + "\"\n";
-    if (!p.back_material.empty()) t += "back_material = \"" + p.back_material + "\"\n";
-    if (!p.material_map.empty()) {
-      t += "materials = {";
-      bool first = true;
-      for (const auto& [k, v] : p.material_map) {
-        t += std::string(first ? " " : ", ") + "\"" + k + "\" = \"" + v + "\"";
-        first = false;
-      }
-      t += " }\n";
-    }
-    t += "translate = " + vec(p.translate, 4) + "\n\n";
-  }
+  for (const Mat& m : mats) t += sample_text::material_block({m.name, m.what, m.rs, m.rd, m.cd, m.acc, m.tw});
+  for (const Placement& p : placements())
+    t += sample_text::component_block({p.name, with_commas(part_triangles(p.name, r)), p.material, p.back_material,
+                                       p.material_map, vec(p.translate, 4)});
   t += "[drag]\nmodel = \"flat_plate\"\n\n";
   t += "[rays]\ntolerance = 3e-3   # relative force error: the solver picks the pixel (docs/solver.md)\npixel = 0.08       # metres: where that search starts\n\n";
   t += "[mass]   # from the mass budget in docs/sample-spacecraft.md\n";

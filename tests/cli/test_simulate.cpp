@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -45,7 +46,16 @@ void cube(const Eigen::Vector3d& d, bool drag, Eigen::Vector3d& force, Eigen::Ve
     }
 }
 
-facetray::TableData cube_table() {
+// What an analytic table holds at one direction.
+struct Node {
+  Eigen::Vector3d srp_force = Eigen::Vector3d::Zero(), srp_torque = Eigen::Vector3d::Zero();
+  Eigen::Vector3d drag_force = Eigen::Vector3d::Zero(), drag_torque = Eigen::Vector3d::Zero();
+  double lit_area = 0.0;
+  Eigen::Matrix3d drag_rate_torque = Eigen::Matrix3d::Zero();  // m^4; stored when the table has drag_rate.*
+};
+
+// A 2 deg table whose every node is `law` at the node's direction, with or without the drag_rate.* channels.
+facetray::TableData analytic_table(const std::function<Node(const Eigen::Vector3d&)>& law, bool drag_rate) {
   facetray::TableData t;
   t.grid.az_step_deg = 2.0;
   t.grid.el_step_deg = 2.0;
@@ -53,50 +63,52 @@ facetray::TableData cube_table() {
                             facetray::channel::drag_torque})
     for (const auto& n : names) t.add_channel(n);
   t.add_channel(facetray::channel::lit_area);
+  const std::vector<std::string> rate = facetray::channel::drag_rate();  // force 3x3, then torque 3x3, row-major
+  if (drag_rate)
+    for (const auto& n : rate) t.add_channel(n);
   for (int j = 0; j < t.grid.n_el(); ++j)
     for (int i = 0; i < t.grid.n_az(); ++i) {
-      const Eigen::Vector3d d = t.grid.direction(i, j);
-      Eigen::Vector3d sf, st, df, dt;
-      cube(d, false, sf, st);
-      cube(d, true, df, dt);
+      const Node v = law(t.grid.direction(i, j));
       const size_t k = t.grid.index(i, j);
       for (int a = 0; a < 3; ++a) {
-        t.find(facetray::channel::srp_force[a])[k] = static_cast<float>(sf[a]);
-        t.find(facetray::channel::srp_torque[a])[k] = static_cast<float>(st[a]);
-        t.find(facetray::channel::drag_force[a])[k] = static_cast<float>(df[a]);
-        t.find(facetray::channel::drag_torque[a])[k] = static_cast<float>(dt[a]);
+        t.find(facetray::channel::srp_force[a])[k] = static_cast<float>(v.srp_force[a]);
+        t.find(facetray::channel::srp_torque[a])[k] = static_cast<float>(v.srp_torque[a]);
+        t.find(facetray::channel::drag_force[a])[k] = static_cast<float>(v.drag_force[a]);
+        t.find(facetray::channel::drag_torque[a])[k] = static_cast<float>(v.drag_torque[a]);
       }
-      t.find(facetray::channel::lit_area)[k] = 1.0f;
+      t.find(facetray::channel::lit_area)[k] = static_cast<float>(v.lit_area);
+      if (drag_rate)
+        for (int e = 0; e < 9; ++e) t.find(rate[9 + e])[k] = static_cast<float>(v.drag_rate_torque(e / 3, e % 3));
     }
   return t;
+}
+
+facetray::TableData cube_table() {
+  return analytic_table(
+      [](const Eigen::Vector3d& d) {
+        Node v;
+        cube(d, false, v.srp_force, v.srp_torque);
+        cube(d, true, v.drag_force, v.drag_torque);
+        v.lit_area = 1.0;
+        return v;
+      },
+      false);
 }
 
 // An analytic dart: drag torque T/q = k_d (x x dir) restores the nose (+x) into the flow, rate derivatives
 // D_T = -d_d (I - x x^T) damp pitch and yaw, zero SRP. Exactly symmetric: a pitch release stays planar.
 constexpr double kDartK = 0.05, kDartD = 40.0, kDartIy = 0.07;  // m^3/rad, m^4, kg m^2
 facetray::TableData dart_table() {
-  facetray::TableData t;
-  t.grid.az_step_deg = 2.0;
-  t.grid.el_step_deg = 2.0;
-  for (const auto& names : {facetray::channel::srp_force, facetray::channel::srp_torque, facetray::channel::drag_force,
-                            facetray::channel::drag_torque})
-    for (const auto& n : names) t.add_channel(n);
-  t.add_channel(facetray::channel::lit_area);
-  for (const auto& n : facetray::channel::drag_rate()) t.add_channel(n);
-  for (int j = 0; j < t.grid.n_el(); ++j)
-    for (int i = 0; i < t.grid.n_az(); ++i) {
-      const Eigen::Vector3d d = t.grid.direction(i, j);
-      const size_t k = t.grid.index(i, j);
-      const Eigen::Vector3d torque = kDartK * Eigen::Vector3d::UnitX().cross(d);
-      for (int a = 0; a < 3; ++a) {
-        t.find(facetray::channel::drag_force[a])[k] = static_cast<float>(-0.1 * d[a]);
-        t.find(facetray::channel::drag_torque[a])[k] = static_cast<float>(torque[a]);
-      }
-      t.find(facetray::channel::lit_area)[k] = 0.05f;
-      t.find("drag_rate.torque.y.y")[k] = static_cast<float>(-kDartD);
-      t.find("drag_rate.torque.z.z")[k] = static_cast<float>(-kDartD);
-    }
-  return t;
+  return analytic_table(
+      [](const Eigen::Vector3d& d) {
+        Node v;
+        v.drag_force = -0.1 * d;
+        v.drag_torque = kDartK * Eigen::Vector3d::UnitX().cross(d);
+        v.lit_area = 0.05;
+        v.drag_rate_torque = Eigen::Vector3d(0.0, -kDartD, -kDartD).asDiagonal();
+        return v;
+      },
+      true);
 }
 
 using facetray::test::read_csv_rows;

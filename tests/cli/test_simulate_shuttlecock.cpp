@@ -10,13 +10,11 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <map>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "tables/table.hpp"
+#include "tests/csv_columns.hpp"
 #include "tests/run_cli.hpp"
 
 namespace fs = std::filesystem;
@@ -31,23 +29,12 @@ struct Series {
 };
 
 Series read_series(const fs::path& path) {
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> names;
-  std::stringstream hs(line);
-  for (std::string f; std::getline(hs, f, ',');) names.push_back(f);
-  auto col = [&](const std::string& n) { return size_t(std::find(names.begin(), names.end(), n) - names.begin()); };
-  const size_t ct = col("t_s"), cp = col("pitch_deg"), cc = col("pointing_error_deg"), cd = col("density_kg_m3");
   Series s;
-  while (std::getline(in, line)) {
-    std::stringstream ls(line);
-    std::vector<double> v;
-    for (std::string f; std::getline(ls, f, ',');) v.push_back(std::stod(f));
-    s.t.push_back(v.at(ct));
-    s.pitch.push_back(v.at(cp) * kDeg);
-    s.cone.push_back(v.at(cc) * kDeg);
-    s.density.push_back(v.at(cd));
+  for (const auto& row : facetray::test::read_csv_rows(path)) {
+    s.t.push_back(row.at("t_s"));
+    s.pitch.push_back(row.at("pitch_deg") * kDeg);
+    s.cone.push_back(row.at("pointing_error_deg") * kDeg);
+    s.density.push_back(row.at("density_kg_m3"));
   }
   return s;
 }
